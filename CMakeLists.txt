@@ -14,6 +14,22 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(FORCEBOT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Wunused
     -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2)
 
+# FORCEBOT_SANITIZE (tools/test --sanitize): sanitizers for every target, e.g. "address,undefined". A finding
+# aborts the process (no recovery), so it fails the test that found it. -O1 -g1 (after the build type's flags):
+# quicker to build than -O2 -g, still line numbers in every report.
+set(FORCEBOT_SANITIZE "" CACHE STRING "sanitizers for every target, e.g. address,undefined")
+if(FORCEBOT_SANITIZE)
+  add_compile_options(-fsanitize=${FORCEBOT_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
+  add_link_options(-fsanitize=${FORCEBOT_SANITIZE})
+endif()
+# FORCEBOT_FUZZ (tools/fuzz, clang only): libFuzzer targets under tests/fuzz; the libraries they use are built
+# with coverage instrumentation, ASan and UBSan.
+option(FORCEBOT_FUZZ "build the libFuzzer targets (clang)" OFF)
+if(FORCEBOT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Simbody REQUIRED)
 find_package(Ceres REQUIRED)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 #include "reports/plot.hpp"
 
 namespace forcebot::reports {
@@ -159,7 +160,7 @@ void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw InputError("report: cannot write " + path.string());
   out << text;
-  if (!out) throw InputError("report: write failed for " + path.string());
+  CloseChecked(out, path.string());
 }
 
 }  // namespace

@@ -7,3 +7,11 @@ forcebot_test(safety_e2e_test SOURCES safety_e2e_test.cpp LIBS forcebot_runtime 
 forcebot_test(fit_e2e_test SOURCES fit_e2e_test.cpp LIBS forcebot_profile nlohmann_json::nlohmann_json)
 target_compile_definitions(fit_e2e_test PRIVATE FORCEBOT_CLI="$<TARGET_FILE:forcebot>")
 add_dependencies(fit_e2e_test forcebot)
+# Hardening (issue 11): output transactions, write failures, --version, flag and profile bounds, as a process.
+forcebot_test(hardening_e2e_test SOURCES hardening_e2e_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(hardening_e2e_test PRIVATE FORCEBOT_CLI="$<TARGET_FILE:forcebot>")
+add_dependencies(hardening_e2e_test forcebot)
+forcebot_test(rig_signal_e2e_test SOURCES rig_signal_e2e_test.cpp LIBS forcebot_runtime nlohmann_json::nlohmann_json)
+target_compile_definitions(rig_signal_e2e_test PRIVATE FORCEBOT_CLI="$<TARGET_FILE:forcebot>")
+add_dependencies(rig_signal_e2e_test forcebot)
+add_subdirectory(fuzz)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <istream>
@@ -11,14 +12,34 @@
 
 #include "control/can/canopen.hpp"
 #include "control/common/input_error.hpp"
+#include "control/common/printable.hpp"
 
 namespace forcebot::can {
 
 namespace {
 
 [[noreturn]] void Bad(const std::string& origin, int line, const std::string& why, const std::string& text) {
-  throw InputError(origin + ":" + std::to_string(line) + ": malformed candump line (" + why + "): '" + text +
-                   "' (expected '(<seconds>) <interface> <id>#<hex data>')");
+  throw InputError(origin + ":" + std::to_string(line) + ": malformed candump line (" + Printable(why, 80) + "): '" +
+                   Printable(text, 80) + "' (expected '(<seconds>) <interface> <id>#<hex data>')");
+}
+
+// The line holds a CAN FD frame (`<id>##<flags><data>`).
+bool IsFdLine(const std::string& text) {
+  const size_t hash = text.find('#', text.find(')') == std::string::npos ? 0 : text.find(')'));
+  return hash != std::string::npos && hash + 1 < text.size() && text[hash + 1] == '#';
+}
+
+// printf into a string of whatever length it needs (rows never cut short).
+__attribute__((format(printf, 1, 2))) std::string Format(const char* fmt, ...) {
+  va_list args, again;
+  va_start(args, fmt);
+  va_copy(again, args);
+  const int n = std::vsnprintf(nullptr, 0, fmt, args);
+  va_end(args);
+  std::string s(n > 0 ? size_t(n) : 0, '\0');
+  if (n > 0) std::vsnprintf(s.data(), s.size() + 1, fmt, again);
+  va_end(again);
+  return s;
 }
 
 bool IsHex(const std::string& s) {
@@ -99,12 +120,16 @@ bool ParseCandumpLine(const std::string& raw, int line_no, const std::string& or
   return true;
 }
 
-std::vector<CandumpRecord> ParseCandump(std::istream& in, const std::string& origin) {
+std::vector<CandumpRecord> ParseCandump(std::istream& in, const std::string& origin, CandumpParseNotes* notes) {
   std::vector<CandumpRecord> out;
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
+    if (notes && IsFdLine(line)) {
+      if (notes->fd_lines++ == 0) notes->first_fd_line = n;
+      continue;
+    }
     CandumpRecord r;
     if (ParseCandumpLine(line, n, origin, &r)) out.push_back(r);
   }
@@ -274,7 +299,7 @@ void OnDrive(DriveTrack& d, const CandumpRecord& r, std::vector<DriveRow>& rows)
 
 DecodeResult DecodeCandump(const std::vector<CandumpRecord>& records, const DecodeOptions& opt) {
   if (!opt.layout) throw InputError("candump decode: no bus layout");
-  const std::string origin = "capture";
+  const std::string& origin = opt.origin;
   DecodeResult out;
   std::vector<BusTrack> buses;
   for (const auto& e : opt.layout->buses) {
@@ -311,7 +336,28 @@ DecodeResult DecodeCandump(const std::vector<CandumpRecord>& records, const Deco
                           buses[0].entry->name);
     }
   }
-  size_t unknown = 0, errors = 0;
+  size_t unknown = 0, errors = 0, on_layout = 0, backwards = 0;
+  int first_backwards_line = 0;
+  for (size_t i = 1; i < records.size(); ++i) {
+    if (records[i].frame.t_s < records[i - 1].frame.t_s && backwards++ == 0) first_backwards_line = records[i].line;
+  }
+  for (const auto& r : records) {
+    if (any_iface || std::any_of(buses.begin(), buses.end(),
+                                 [&](const BusTrack& t) { return r.iface == t.entry->interface; }))
+      ++on_layout;
+  }
+  if (on_layout == 0) {
+    std::string seen, want;
+    for (const auto& r : records)
+      if (seen.find(" " + r.iface + ",") == std::string::npos && seen.size() < 200) seen += " " + r.iface + ",";
+    for (const auto& t : buses) want += (want.empty() ? "" : ", ") + t.entry->interface;
+    if (!seen.empty()) seen.pop_back();
+    throw InputError(origin + ": " +
+                     (records.empty() ? std::string("no CAN frames in the capture (empty, or only comments)")
+                                      : "none of its " + std::to_string(records.size()) +
+                                            " frames is on an interface of the layout (" + want + "); seen:" +
+                                            Printable(seen, 200) + ": give --bus NAME to decode them as that bus"));
+  }
   for (const auto& r : records) {
     BusTrack* b = nullptr;
     for (auto& t : buses) {
@@ -362,12 +408,17 @@ DecodeResult DecodeCandump(const std::vector<CandumpRecord>& records, const Deco
   // Force rows, with the optional tare.
   for (auto& b : buses) {
     for (auto& s : b.sensors) {
-      char line[200];
-      std::snprintf(line, sizeof line, "ATI %s base 0x%02X: serial '%s', calibration %u, units %s/%s, counts %u/%u, %zu readings%s",
-                    s.name.c_str(), s.base, s.cal.serial, s.cal.index, ati::ForceUnitName(s.cal.force_unit),
-                    ati::TorqueUnitName(s.cal.torque_unit), s.cal.counts_per_force, s.cal.counts_per_torque,
-                    s.raw.size(), s.cal.Complete() ? "" : " (no complete calibration in the capture)");
-      out.notes.push_back(line);
+      for (int i = 0; i < 6 && s.cal.Complete(); ++i)
+        for (int j = 0; j < 6; ++j)
+          if (!std::isfinite(s.cal.matrix[i][j]))
+            throw InputError(origin + ": ATI " + s.name + ": the calibration matrix in the capture has a non-finite "
+                             "value (row " + std::to_string(i) + ", gauge " + std::to_string(j) +
+                             "): every force from it would be NaN");
+      out.notes.push_back(Format("ATI %s base 0x%02X: serial '%s', calibration %u, units %s/%s, counts %u/%u, %zu readings%s",
+                                 s.name.c_str(), s.base, Printable(s.cal.serial, 8).c_str(), unsigned(s.cal.index),
+                                 ati::ForceUnitName(s.cal.force_unit), ati::TorqueUnitName(s.cal.torque_unit),
+                                 s.cal.counts_per_force, s.cal.counts_per_torque, s.raw.size(),
+                                 s.cal.Complete() ? "" : " (no complete calibration in the capture)"));
       if (s.unpaired) out.notes.push_back("ATI " + s.name + ": " + std::to_string(s.unpaired) + " unpaired reply halves skipped");
       double bias[6] = {0, 0, 0, 0, 0, 0};
       if (opt.tare_seconds > 0 && !s.raw.empty()) {
@@ -396,28 +447,28 @@ DecodeResult DecodeCandump(const std::vector<CandumpRecord>& records, const Deco
                    [](const ForceRow& a, const ForceRow& b) { return a.t_s < b.t_s; });
   if (unknown) out.notes.push_back(std::to_string(unknown) + " frames of no known node skipped");
   if (errors) out.notes.push_back(std::to_string(errors) + " error frames skipped");
+  if (backwards)
+    out.notes.push_back("timestamps go backwards " + std::to_string(backwards) + " time(s), first at " + origin + ":" +
+                        std::to_string(first_backwards_line) +
+                        ": drive rows kept in capture order, force rows sorted by time");
   return out;
 }
 
 void WriteForcesCsv(const DecodeResult& r, std::ostream& out) {
   out << "t_s,foot,fx_N,fy_N,fz_N,tx_Nm,ty_Nm,tz_Nm,status\n";
-  char line[256];
   for (const auto& f : r.forces) {
     const ati::Wrench& w = f.wrench;
-    std::snprintf(line, sizeof line, "%.6f,%s,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,0x%04X\n", f.t_s, FootName(f.foot),
-                  w.fx_N, w.fy_N, w.fz_N, w.tx_Nm, w.ty_Nm, w.tz_Nm, f.status);
-    out << line;
+    out << Format("%.6f,%s,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,0x%04X\n", f.t_s, FootName(f.foot), w.fx_N, w.fy_N, w.fz_N,
+                  w.tx_Nm, w.ty_Nm, w.tz_Nm, unsigned(f.status));
   }
 }
 
 void WriteDrivesCsv(const DecodeResult& r, std::ostream& out) {
   out << "t_s,drive,foot,axis,statusword,state,position_m,velocity_mps,digital_inputs,event\n";
-  char line[320];
   for (const auto& d : r.drives) {
-    std::snprintf(line, sizeof line, "%.6f,%s,%s,%s,0x%04X,%s,%.7f,%.6f,0x%08X,%s\n", d.t_s, d.drive.c_str(),
-                  FootName(d.foot), AxisName(d.axis), d.statusword, cia402::DriveStateName(d.state), d.position_m,
-                  d.velocity_mps, d.digital_inputs, d.event.c_str());
-    out << line;
+    out << Format("%.6f,%s,%s,%s,0x%04X,%s,%.7f,%.6f,0x%08X,%s\n", d.t_s, d.drive.c_str(), FootName(d.foot),
+                  AxisName(d.axis), unsigned(d.statusword), cia402::DriveStateName(d.state), d.position_m,
+                  d.velocity_mps, unsigned(d.digital_inputs), d.event.c_str());
   }
 }
 

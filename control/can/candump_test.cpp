@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -232,7 +233,7 @@ TEST(CandumpDecode, NoCalibrationInTheCaptureIsAnError) {
     FAIL() << "decoded without a calibration";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("before its calibration was complete"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("capture:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("capture:"), std::string::npos) << e.what();  // the default origin
   }
 }
 
@@ -249,6 +250,91 @@ TEST(CandumpDecode, BaseOverrideAndBusSelection) {
   o.ati_base[Foot::kLeft] = 0x33;  // wrong base: the left sensor is not found
   const DecodeResult none = DecodeCandump(records, o);
   EXPECT_TRUE(none.forces.empty());
+}
+
+// Issue 11, item 8: a capture that gives no data, a bad calibration, long rows, backwards time, CAN FD lines.
+std::string DecodeError(const std::vector<CandumpRecord>& records, const DecodeOptions& o) {
+  try {
+    DecodeCandump(records, o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CandumpDecode, NothingToDecodeIsAnErrorNamingTheFile) {
+  const Capture& c = TheCapture();
+  DecodeOptions o = Options(c);
+  o.origin = "empty.log";
+  EXPECT_NE(DecodeError({}, o).find("empty.log: no CAN frames in the capture"), std::string::npos);
+  std::istringstream in("(1.000000) vcan7 123#00\n(1.001000) vcan7 181#00\n");
+  o.origin = "other.log";
+  const std::string e = DecodeError(ParseCandump(in, "other.log"), o);
+  EXPECT_NE(e.find("other.log: none of its 2 frames is on an interface of the layout (can0, can1); seen: vcan7"),
+            std::string::npos)
+      << e;
+}
+
+TEST(CandumpDecode, ANonFiniteCalibrationIsAnErrorNotNanRows) {
+  const Capture& c = TheCapture();
+  std::istringstream in(c.text);
+  auto records = ParseCandump(in, "sim.log");
+  const int base = c.layout.buses[0].ati[0].base_id;
+  bool poisoned = false;
+  for (auto& r : records) {
+    if (r.iface == c.layout.buses[0].interface && ati::BaseOf(r.frame.id) == base &&
+        ati::OpcodeOf(r.frame.id) == ati::kReadMatrix && r.frame.dlc == 8) {
+      const uint8_t nan_be[4] = {0x7F, 0xC0, 0x00, 0x00};  // IEEE 754 single quiet NaN, big-endian as ATI sends
+      std::copy(nan_be, nan_be + 4, r.frame.data);
+      poisoned = true;
+      break;
+    }
+  }
+  ASSERT_TRUE(poisoned);
+  DecodeOptions o = Options(c);
+  o.origin = "nan.log";
+  const std::string e = DecodeError(records, o);
+  EXPECT_NE(e.find("nan.log: ATI " + c.layout.buses[0].ati[0].name +
+                   ": the calibration matrix in the capture has a non-finite value"),
+            std::string::npos)
+      << e;
+}
+
+TEST(CandumpDecode, BackwardTimeIsSaidAndRowsAreWholeLines) {
+  const Capture& c = TheCapture();
+  std::istringstream in(c.text);
+  auto records = ParseCandump(in, "sim.log");
+  records.back().frame.t_s = records[records.size() - 2].frame.t_s - 0.5;  // one step back in time
+  const DecodeResult r = DecodeCandump(records, Options(c));
+  bool said = false;
+  for (const auto& n : r.notes) said |= n.find("timestamps go backwards 1 time(s), first at capture:") == 0;
+  EXPECT_TRUE(said);
+  // A row longer than any fixed buffer stays one line.
+  DecodeResult big;
+  DriveRow d;
+  d.drive = std::string(500, 'd');
+  d.event = std::string(400, 'e');
+  big.drives = {d, d};
+  std::ostringstream out;
+  WriteDrivesCsv(big, out);
+  const std::string text = out.str();
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
+  EXPECT_NE(text.find(std::string(400, 'e') + "\n"), std::string::npos);
+}
+
+TEST(CandumpParse, CanFdLinesAreSkippedAndCounted) {
+  std::istringstream in("(1.0) can0 123#00\n(1.1) can0 123##1DEAD\n(1.2) can0 124##0BEEF\n(1.3) can0 123#01\n");
+  CandumpParseNotes notes;
+  const auto records = ParseCandump(in, "fd.log", &notes);
+  EXPECT_EQ(records.size(), 2u);
+  EXPECT_EQ(notes.fd_lines, 2);
+  EXPECT_EQ(notes.first_fd_line, 2);
+}
+
+TEST(CandumpParse, BinaryBytesAreNotEchoedRaw) {
+  const std::string e = ErrorOf("(1.0) can0 12\x1b[2J#00\n");
+  EXPECT_NE(e.find("\\x1B[2J"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\x1b'), std::string::npos);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 
 namespace forcebot::profile {
 namespace {
@@ -42,6 +43,10 @@ Bound NonNegative() { return {0.0, kInf, false, false}; }
 Bound AtLeast(double lo) { return {lo, kInf, false, false}; }
 Bound Fraction() { return {0.0, 1.0, true, false}; }            // (0, 1], efficiencies
 Bound PositiveAtMost(double hi) { return {0.0, hi, true, false}; }
+Bound Between(double lo, double hi) { return {lo, hi, false, false}; }
+// Physical ranges of the safety-relevant values (beyond them a value is a typo or a unit slip, not a setting):
+constexpr double kMaxAxisSpeed_mps = 3.0, kMaxAxisAccel_mps2 = 200.0;
+constexpr double kMaxAdmittanceMass_kg = 1000.0, kMaxAdmittanceDamping_Ns_per_m = 1e5;
 
 const std::vector<std::string> kAnyString{};
 const std::vector<std::string> kDiscretisations{"zoh", "backward_euler", "forward_euler"};
@@ -190,23 +195,24 @@ void VisitAxis(V& v, Axis& a) {
     v.Num("min_m", l.min_m, Any(), Need::kRequired);
     v.Num("max_m", l.max_m, Any(), Need::kRequired);
     v.Num("soft_margin_m", l.soft_margin_m, NonNegative(), Need::kOptional);
-    v.Num("max_speed_mps", l.max_speed_mps, Positive(), Need::kOptional);
-    v.Num("max_accel_mps2", l.max_accel_mps2, Positive(), Need::kOptional);
+    v.Num("max_speed_mps", l.max_speed_mps, PositiveAtMost(kMaxAxisSpeed_mps), Need::kOptional);
+    v.Num("max_accel_mps2", l.max_accel_mps2, PositiveAtMost(kMaxAxisAccel_mps2), Need::kOptional);
   });
   v.Section("velocity_loop", Need::kOptional, "v/v_cmd = gain e^(-delay s) / (tau s + 1)", [&] {
     VelocityLoop& l = a.velocity_loop;
-    v.Num("gain", l.gain, Positive(), Need::kOptional);
-    v.Num("tau_s", l.tau_s, Positive(), Need::kOptional);
-    v.Num("delay_s", l.delay_s, NonNegative(), Need::kOptional);
+    v.Num("gain", l.gain, Between(0.1, 10.0), Need::kOptional);
+    v.Num("tau_s", l.tau_s, Between(1e-4, 1.0), Need::kOptional);
+    v.Num("delay_s", l.delay_s, Between(0.0, 0.5), Need::kOptional);
     v.Str("provenance", l.provenance, Need::kOptional, kAnyString, false);
   });
   v.Section("admittance", Need::kOptional, "m_v dv/dt + c_v v = f", [&] {
     Admittance& ad = a.admittance;
-    v.Num("mass_kg", ad.mass_kg, Positive(), Need::kOptional);
-    v.Num("damping_Ns_per_m", ad.damping_Ns_per_m, Positive(), Need::kOptional);
-    v.Num("transition_mass_kg", ad.transition_mass_kg, NonNegative(), Need::kOptional);
-    v.Num("transition_damping_Ns_per_m", ad.transition_damping_Ns_per_m, NonNegative(), Need::kOptional);
-    v.Num("transition_window_s", ad.transition_window_s, NonNegative(), Need::kOptional);
+    v.Num("mass_kg", ad.mass_kg, PositiveAtMost(kMaxAdmittanceMass_kg), Need::kOptional);
+    v.Num("damping_Ns_per_m", ad.damping_Ns_per_m, PositiveAtMost(kMaxAdmittanceDamping_Ns_per_m), Need::kOptional);
+    v.Num("transition_mass_kg", ad.transition_mass_kg, Between(0.0, kMaxAdmittanceMass_kg), Need::kOptional);
+    v.Num("transition_damping_Ns_per_m", ad.transition_damping_Ns_per_m, Between(0.0, kMaxAdmittanceDamping_Ns_per_m),
+          Need::kOptional);
+    v.Num("transition_window_s", ad.transition_window_s, Between(0.0, 1.0), Need::kOptional);
     v.Str("discretisation", ad.discretisation, Need::kOptional, kDiscretisations, true);
     v.Str("provenance", ad.provenance, Need::kOptional, kAnyString, false);
   });
@@ -230,7 +236,7 @@ void VisitProfile(V& v, RigProfile& p) {
     v.Section("z", Need::kRequired, nullptr, [&] { VisitAxis(v, p.z); });
   });
   v.Section("control", Need::kOptional, nullptr, [&] {
-    v.Num("period_s", p.control.period_s, PositiveAtMost(0.1), Need::kOptional);
+    v.Num("period_s", p.control.period_s, Between(1e-4, 0.1), Need::kOptional);  // 10 kHz .. 10 Hz
   });
   v.Section("walking", Need::kOptional, "walking algorithm, gait phase thresholds", [&] {
     Walking& w = p.walking;
@@ -252,14 +258,15 @@ void VisitProfile(V& v, RigProfile& p) {
   });
   v.Section("safety", Need::kOptional, "supervisor", [&] {
     Safety& s = p.safety;
-    v.Num("max_actuator_speed_mps", s.max_actuator_speed_mps, Positive(), Need::kOptional);
-    v.Num("max_walking_speed_mps", s.max_walking_speed_mps, Positive(), Need::kOptional);
-    v.Num("stop_decel_mps2", s.stop_decel_mps2, Positive(), Need::kOptional);
-    v.Num("estop_heartbeat_period_s", s.estop_heartbeat_period_s, Positive(), Need::kOptional);
+    v.Num("max_actuator_speed_mps", s.max_actuator_speed_mps, PositiveAtMost(kMaxAxisSpeed_mps), Need::kOptional);
+    v.Num("max_walking_speed_mps", s.max_walking_speed_mps, PositiveAtMost(kMaxAxisSpeed_mps), Need::kOptional);
+    // A safe stop must brake within the travel yet not jolt the user: 0.5 m/s^2 .. 5 g.
+    v.Num("stop_decel_mps2", s.stop_decel_mps2, Between(0.5, 50.0), Need::kOptional);
+    v.Num("estop_heartbeat_period_s", s.estop_heartbeat_period_s, PositiveAtMost(1.0), Need::kOptional);
     v.Int("estop_missed_periods", s.estop_missed_periods, AtLeast(1.0), Need::kOptional);
-    v.Num("sensor_timeout_s", s.sensor_timeout_s, Positive(), Need::kOptional);
+    v.Num("sensor_timeout_s", s.sensor_timeout_s, PositiveAtMost(1.0), Need::kOptional);
     v.Num("sensor_max_force_N", s.sensor_max_force_N, Positive(), Need::kOptional);
-    v.Num("command_timeout_s", s.command_timeout_s, Positive(), Need::kOptional);
+    v.Num("command_timeout_s", s.command_timeout_s, PositiveAtMost(1.0), Need::kOptional);
   });
   v.Section("sensor", Need::kOptional, "force sensor + rubber layer, for the simulated rig", [&] {
     SensorModel& s = p.sensor;
@@ -565,6 +572,15 @@ class Loader {
       Rule(l.max_speed_mps <= p.safety.max_actuator_speed_mps, L + "max_speed_mps",
            "exceeds safety.max_actuator_speed_mps (" + FormatDouble(p.safety.max_actuator_speed_mps) + ")",
            {"safety.max_actuator_speed_mps"});
+      if (l.min_m < l.max_m) {
+        // A safe stop from the axis's top speed must end within half the travel: v^2 / (2 a) < (max - min) / 2.
+        const double braking_m = l.max_speed_mps * l.max_speed_mps / (2.0 * p.safety.stop_decel_mps2);
+        Rule(braking_m < 0.5 * (l.max_m - l.min_m), "safety.stop_decel_mps2",
+             "braking from axes." + std::string(name) + ".limits.max_speed_mps (" + FormatDouble(l.max_speed_mps) +
+                 " m/s) takes " + FormatDouble(braking_m) + " m, more than half the " + name + " travel (" +
+                 FormatDouble(0.5 * (l.max_m - l.min_m)) + " m)",
+             {L + "max_speed_mps", L + "min_m", L + "max_m"});
+      }
       const Drivetrain& d = a.drivetrain;
       Rule(d.motor_peak_torque_Nm >= d.motor_rated_torque_Nm, D + "motor_peak_torque_Nm",
            "must be >= motor_rated_torque_Nm (" + FormatDouble(d.motor_rated_torque_Nm) + ")",
@@ -795,11 +811,7 @@ std::string ToYaml(const RigProfile& profile) {
 
 void WriteProfile(const RigProfile& profile, const std::string& path) {
   const std::string text = ToYaml(profile);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError("cannot write rig profile " + path + ": " + std::strerror(errno));
-  out << text;
-  out.close();
-  if (!out) throw InputError("cannot write rig profile " + path + ": write failed");
+  WriteFileChecked(path, text);
 }
 
 std::vector<Problem> ValidateProfile(const RigProfile& profile) {

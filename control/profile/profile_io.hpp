@@ -49,7 +49,7 @@ RigProfile LoadProfileOrThrow(const std::string& path);
 // Load(ToYaml(p)) reproduces p exactly (numbers are written in shortest round-trip form).
 // Throws forcebot::InputError if a SourceNote names a key the profile does not have.
 std::string ToYaml(const RigProfile& profile);
-// Writes ToYaml(profile) to path; throws forcebot::InputError naming the path if it cannot.
+// Writes ToYaml(profile) to path; throws forcebot::WriteError naming the path and errno if it cannot.
 void WriteProfile(const RigProfile& profile, const std::string& path);
 
 // Validates a profile built in code (sizing, fitting) by the same rules as the loader.

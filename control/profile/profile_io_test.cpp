@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 
 namespace forcebot::profile {
 namespace {
@@ -453,8 +454,9 @@ TEST(RoundTrip, WriteProfileToAnUnwritablePathThrowsNamingIt) {
   const std::string path = testing::TempDir() + "/no/such/dir/profile.yaml";
   try {
     WriteProfile(Shipped(), path);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
+    FAIL() << "expected WriteError";
+  } catch (const WriteError& e) {  // exit 1 at the CLI, naming the file and errno
+    EXPECT_EQ(e.error, ENOENT);
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
 }
@@ -502,10 +504,24 @@ TEST(Validation, EachRuleTripsNamingKeyPathAndLine) {
       {"axes.z.drivetrain.travel_per_rev_m", "0", "axes.z.drivetrain.travel_per_rev_m", "> 0", 1},
       {"axes.x.drivetrain.motor_inertia_kgm2", "-2e-4", "axes.x.drivetrain.motor_inertia_kgm2", "> 0", 1},
       {"design_user_mass_kg", "-90", "design_user_mass_kg", "> 0", 1},
-      {"control.period_s", "0", "control.period_s", "in (0, 0.1]", 1},
-      {"control.period_s", "0.5", "control.period_s", "in (0, 0.1]", 1},
-      {"axes.x.velocity_loop.tau_s", "0", "axes.x.velocity_loop.tau_s", "> 0", 1},
-      {"safety.estop_heartbeat_period_s", "-0.1", "safety.estop_heartbeat_period_s", "> 0", 1},
+      {"control.period_s", "0", "control.period_s", "in [1e-04, 0.1]", 1},
+      {"control.period_s", "0.5", "control.period_s", "in [1e-04, 0.1]", 1},
+      // Blamed on the key that is wrong (not on a value computed from it, as delay_s / period_s cycles).
+      {"control.period_s", "1e-9", "control.period_s", "in [1e-04, 0.1]", 1},
+      {"axes.x.velocity_loop.tau_s", "0", "axes.x.velocity_loop.tau_s", "in [1e-04, 1]", 1},
+      {"axes.x.velocity_loop.tau_s", "1e-300", "axes.x.velocity_loop.tau_s", "in [1e-04, 1]", 1},
+      {"axes.z.velocity_loop.gain", "50", "axes.z.velocity_loop.gain", "in [0.1, 10]", 1},
+      {"axes.z.velocity_loop.delay_s", "2", "axes.z.velocity_loop.delay_s", "in [0, 0.5]", 1},
+      {"safety.estop_heartbeat_period_s", "-0.1", "safety.estop_heartbeat_period_s", "in (0, 1]", 1},
+      // Safety-relevant values against their physical ranges (issue 11: these were accepted).
+      {"safety.stop_decel_mps2", "1e-9", "safety.stop_decel_mps2", "in [0.5, 50]", 1},
+      {"safety.stop_decel_mps2", "1000", "safety.stop_decel_mps2", "in [0.5, 50]", 1},
+      {"axes.x.admittance.mass_kg", "1e308", "axes.x.admittance.mass_kg", "in (0, 1000]", 1},
+      {"axes.z.admittance.damping_Ns_per_m", "1e9", "axes.z.admittance.damping_Ns_per_m", "in (0, 1e+05]", 1},
+      {"axes.x.limits.max_speed_mps", "30", "axes.x.limits.max_speed_mps", "in (0, 3]", 1},
+      {"safety.max_actuator_speed_mps", "100", "safety.max_actuator_speed_mps", "in (0, 3]", 1},
+      // ... and against each other: a safe stop from the axis's top speed must end within half its travel.
+      {"safety.stop_decel_mps2", "0.6", "safety.stop_decel_mps2", "more than half the x travel (0.5 m)", 1},
       {"axes.x.admittance.discretisation", "\"tustin\"", "axes.x.admittance.discretisation",
        "one of zoh, backward_euler, forward_euler", 1},
       {"walking.speed_mode", "\"dynamc\"", "walking.speed_mode", "did you mean 'dynamic'", 1},

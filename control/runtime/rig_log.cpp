@@ -5,10 +5,20 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
 #include <fstream>
+#include <iostream>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "control/common/input_error.hpp"
+#include "control/common/printable.hpp"
+#include "control/common/write_error.hpp"
 
 namespace forcebot::runtime {
 
@@ -19,22 +29,162 @@ const char* const kRigLogColumns[] = {
     "l_vz_cmd_mps", "walk_speed_mps", "travel_x_m", "travel_z_m",   "fault"};
 const std::size_t kRigLogNumColumns = sizeof(kRigLogColumns) / sizeof(kRigLogColumns[0]);
 
-void WriteRigLogCsv(const std::vector<RigLogRow>& rows, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw InputError(path + ": cannot write the rig log");
-  for (std::size_t c = 0; c < kRigLogNumColumns; ++c) std::fprintf(f, "%s%s", c ? "," : "", kRigLogColumns[c]);
-  std::fprintf(f, "\n");
-  const auto foot = [f](const RigLogFoot& x) {
-    std::fprintf(f, ",%d,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", x.phase, x.fx_N, x.fz_N, x.x_m, x.z_m, x.vx_mps,
-                 x.vz_mps, x.vx_cmd_mps, x.vz_cmd_mps);
-  };
-  for (const RigLogRow& r : rows) {
-    std::fprintf(f, "%.6f", r.t_s);
-    foot(r.r);
-    foot(r.l);
-    std::fprintf(f, ",%.6f,%.6f,%.6f,%d\n", r.walk_speed_mps, r.travel_x_m, r.travel_z_m, r.fault);
+namespace {
+
+// One CSV row (with its newline) into buf; returns its length. The one formatter of both writers.
+int FormatRow(const RigLogRow& r, char* buf, std::size_t n) {
+  const RigLogFoot& a = r.r;
+  const RigLogFoot& b = r.l;
+  return std::snprintf(buf, n,
+                       "%.6f,%d,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
+                       "%.6f,%.6f,%.6f,%d\n",
+                       r.t_s, a.phase, a.fx_N, a.fz_N, a.x_m, a.z_m, a.vx_mps, a.vz_mps, a.vx_cmd_mps, a.vz_cmd_mps,
+                       b.phase, b.fx_N, b.fz_N, b.x_m, b.z_m, b.vx_mps, b.vz_mps, b.vx_cmd_mps, b.vz_cmd_mps,
+                       r.walk_speed_mps, r.travel_x_m, r.travel_z_m, r.fault);
+}
+
+std::string HeaderLine() {
+  std::string h;
+  for (std::size_t c = 0; c < kRigLogNumColumns; ++c) h += std::string(c ? "," : "") + kRigLogColumns[c];
+  return h + "\n";
+}
+
+// Formats rows [from, to) into `text` (cleared first).
+void FormatRows(const RigLogRow* rows, std::size_t from, std::size_t to, std::string& text) {
+  text.clear();
+  char line[1024];
+  for (std::size_t i = from; i < to; ++i) {
+    const int len = FormatRow(rows[i], line, sizeof line);
+    text.append(line, static_cast<std::size_t>(std::min<int>(len, static_cast<int>(sizeof line) - 1)));
   }
-  if (std::fclose(f) != 0) throw InputError(path + ": error while writing the rig log");
+}
+
+// write(2) until done; false (errno set) on failure.
+bool WriteAll(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+std::size_t CheckedLogRows(double seconds, double period_s, const std::string& what) {
+  if (!(period_s > 0) || !std::isfinite(period_s)) throw InputError(what + ": the control period must be > 0 s");
+  if (!(seconds >= 0) || !std::isfinite(seconds)) throw InputError(what + ": the run length must be a number >= 0 s");
+  const double rows = seconds / period_s + 1.5;
+  if (rows > static_cast<double>(RigLog::kMaxRows)) {
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  ": %.4g s at a %.4g s period is %.4g control cycles, over the run budget of %zu cycles (%.0f s at "
+                  "this period): shorten the run",
+                  seconds, period_s, rows, RigLog::kMaxRows, static_cast<double>(RigLog::kMaxRows) * period_s);
+    throw InputError(what + buf);
+  }
+  return static_cast<std::size_t>(rows);
+}
+
+struct RigLog::Stream {
+  std::string path;
+  int fd = -1;
+  std::thread writer;
+  std::mutex mutex;
+  std::condition_variable wake;
+  bool stop = false;
+  std::size_t written = 0;   // rows on file
+  int error = 0;             // errno of the first failed write (0: none)
+};
+
+RigLog::RigLog(std::size_t capacity_rows) {
+  if (capacity_rows > kMaxRows)
+    throw InputError("rig log: " + std::to_string(capacity_rows) + " rows asked, over the run budget of " +
+                     std::to_string(kMaxRows) + " control cycles: shorten the run");
+  rows_.reserve(capacity_rows);
+}
+
+RigLog::~RigLog() {
+  try {
+    FinishStream();
+  } catch (...) {
+    // reported by FinishStream's callers; a destructor must not throw
+  }
+}
+
+std::vector<RigLogRow> RigLog::rows() const {
+  const std::size_t n = count_.load(std::memory_order_acquire);
+  return std::vector<RigLogRow>(rows_.data(), rows_.data() + n);
+}
+
+void RigLog::StreamTo(const std::string& path) {
+  FinishStream();
+  auto s = std::make_unique<Stream>();
+  s->path = path;
+  s->fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (s->fd < 0) throw WriteError(path, errno);
+  if (!WriteAll(s->fd, HeaderLine())) {
+    const int e = errno;
+    ::close(s->fd);
+    throw WriteError(path, e);
+  }
+  Stream* raw = s.get();
+  const RigLogRow* base = rows_.data();
+  s->writer = std::thread([this, raw, base] {
+    std::string text;
+    std::unique_lock<std::mutex> lock(raw->mutex);
+    for (;;) {
+      const bool stopping = raw->stop;
+      lock.unlock();
+      const std::size_t n = count_.load(std::memory_order_acquire);
+      if (n > raw->written && raw->error == 0) {
+        FormatRows(base, raw->written, n, text);
+        if (WriteAll(raw->fd, text)) raw->written = n;
+        else raw->error = errno ? errno : EIO;
+      }
+      lock.lock();
+      if (stopping) break;
+      raw->wake.wait_for(lock, std::chrono::duration<double>(kStreamPeriod_s), [raw] { return raw->stop; });
+    }
+  });
+  stream_ = std::move(s);
+}
+
+void RigLog::FinishStream() {
+  if (!stream_) return;
+  {
+    std::lock_guard<std::mutex> lock(stream_->mutex);
+    stream_->stop = true;
+  }
+  stream_->wake.notify_all();
+  if (stream_->writer.joinable()) stream_->writer.join();
+  int error = stream_->error;
+  if (::close(stream_->fd) != 0 && error == 0) error = errno;
+  const std::string path = stream_->path;
+  stream_.reset();
+  if (error) throw WriteError(path, error);
+}
+
+void WriteRigLogCsv(const std::vector<RigLogRow>& rows, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw WriteError(path, errno);
+  std::string text = HeaderLine();
+  bool ok = WriteAll(fd, text);
+  constexpr std::size_t kBlock = 4096;
+  for (std::size_t i = 0; ok && i < rows.size(); i += kBlock) {
+    FormatRows(rows.data(), i, std::min(rows.size(), i + kBlock), text);
+    ok = WriteAll(fd, text);
+  }
+  int e = ok ? 0 : (errno ? errno : EIO);
+  if (::close(fd) != 0 && e == 0) e = errno;
+  if (e) {
+    ::unlink(tmp.c_str());
+    throw WriteError(path, e);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw WriteError(path, errno);
 }
 
 const std::vector<double>& RigLogTable::Column(const std::string& name) const {
@@ -83,6 +233,12 @@ RigLogTable ReadRigLogCsv(const std::string& path, const RigLogReadOptions& opti
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
+    if (in.eof()) {  // no newline after it: the writer was cut off in this line
+      t.torn_line = lineno;
+      std::cerr << "forcebot: warning: " << path << ":" << lineno
+                << ": torn last line (no newline: the run ended while writing it) dropped\n";
+      break;
+    }
     const auto cells = SplitCsv(line);
     if (cells.size() != t.names.size())
       throw InputError(path + ":" + std::to_string(lineno) + ": " + std::to_string(cells.size()) + " cells, the header has " +
@@ -93,7 +249,7 @@ RigLogTable ReadRigLogCsv(const std::string& path, const RigLogReadOptions& opti
       errno = 0;
       double v = std::strtod(s.c_str(), &end);
       if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
-        throw InputError(path + ":" + std::to_string(lineno) + ": column " + t.names[c] + ": '" + s + "' is not a number");
+        throw InputError(path + ":" + std::to_string(lineno) + ": column " + Printable(t.names[c]) + ": '" + Printable(s) + "' is not a number");
       t.columns[c].push_back(v);
     }
   }

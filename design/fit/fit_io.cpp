@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 #include "control/profile/profile_io.hpp"
 #include "control/runtime/rig_log.hpp"
 
@@ -107,10 +108,7 @@ std::string WriteFitJson(const std::string& out_dir, const json& sections) {
   }
   for (auto it = sections.begin(); it != sections.end(); ++it) doc[it.key()] = it.value();
   doc["format"] = "forcebot fit 1";
-  std::ofstream f(path);
-  if (!f) throw InputError(path + ": cannot write");
-  f << doc.dump(2) << "\n";
-  if (!f) throw InputError(path + ": error while writing");
+  WriteFileChecked(path, doc.dump(2) + "\n");
   return path;
 }
 

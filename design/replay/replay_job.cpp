@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 #include "control/common/stats.hpp"
 #include "control/core/controller.hpp"
 #include "control/profile/profile_io.hpp"
@@ -298,6 +300,25 @@ sim::UserMotion MotionForReplay(const mocap::Trial& trial, int cycles, std::stri
   return out;
 }
 
+void CheckCommandedSpeed(double commanded_mps, double trial_speed_mps, double time_scale) {
+  if (!(commanded_mps > 0)) return;  // not given: the rig walks at the virtual user's own speed
+  const double user_mps = trial_speed_mps / time_scale;
+  // The virtual user steps at the trial's speed / K. A belt speed off by more than this slides the stance foot
+  // against the platform, about 0.05 m over a 0.6 s stance at 0.03 m/s and 10 %, and the user feels that slide
+  // as force: the run would measure the mismatch, not the controller.
+  const double tolerance_mps = std::max(kSpeedToleranceMinMps, kSpeedToleranceFraction * user_mps);
+  if (std::abs(commanded_mps - user_mps) > tolerance_mps) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "--walk-speed %.3g m/s: the virtual user walks the trial at %.3g m/s (its %.3g m/s / --time-scale "
+                  "%.3g); the commanded speed must be within %.2g m/s of it (10 %%, at least 0.03 m/s), or the stance "
+                  "foot slides against the platform: give --time-scale %.3g to walk it at %.3g m/s",
+                  commanded_mps, user_mps, trial_speed_mps, time_scale, tolerance_mps, trial_speed_mps / commanded_mps,
+                  commanded_mps);
+    throw InputError(buf);
+  }
+}
+
 ReplayResult RunReplay(const ReplayOptions& o) {
   if (!(o.time_scale > 0) || !std::isfinite(o.time_scale)) throw InputError("--time-scale: must be a positive number");
   if (o.duration_s < 0 || !std::isfinite(o.duration_s)) throw InputError("--duration: must be >= 0 s");
@@ -316,7 +337,9 @@ ReplayResult RunReplay(const ReplayOptions& o) {
   else if (mode == "fixed") params.speed.mode = control::SpeedMode::kFixed;
   else throw InputError("--speed-mode: '" + mode + "' (expected fixed or dynamic)");
   params.speed.fixed_speed_mps = o.speed_mps > 0 ? o.speed_mps : trial.walking_speed_mps / o.time_scale;
-  if (params.speed.fixed_speed_mps > params.speed.max_speed_mps + 1e-9 && params.speed.mode == control::SpeedMode::kFixed)
+  CheckCommandedSpeed(o.speed_mps, trial.walking_speed_mps, o.time_scale);
+  if (params.speed.fixed_speed_mps > params.speed.max_speed_mps + 1e-9 &&
+      (params.speed.mode == control::SpeedMode::kFixed || o.speed_mps > 0))  // the cap holds for --walk-speed too
     throw InputError("walking speed " + std::to_string(params.speed.fixed_speed_mps) + " m/s is above the cap " +
                      std::to_string(params.speed.max_speed_mps) +
                      " m/s (walking.max_speed_mps): slow the trial with --time-scale or give --speed");
@@ -339,18 +362,28 @@ ReplayResult RunReplay(const ReplayOptions& o) {
   lo.period_s = r.profile.control.period_s;
   lo.duration_s = o.duration_s > 0 ? o.duration_s : rig.motion().duration_s;
   lo.realtime = o.realtime;
-  const auto cycles = static_cast<std::size_t>(lo.duration_s / lo.period_s + 1.5);
+  const std::size_t cycles = runtime::CheckedLogRows(lo.duration_s, lo.period_s, "the run (--duration / --time-scale)");
   runtime::RigLog log(cycles);
+  if (o.realtime) log.StreamTo(o.out_dir + "/log.csv");  // rig: readable up to the last 20 ms after a crash
   for (int f = 0; f < 2; ++f) {
     r.true_stance[f].reserve(cycles);
     r.ground_z_m[f].reserve(cycles);
   }
   r.mode.reserve(cycles);
   auto timer = std::make_unique<runtime::StepTimer>();
+  double stop_t_s = -1.0;
+  runtime::RigReadings stopped_readings{};
   r.loop = runtime::RunLoop(
       rig,
       [&](double t_s, const runtime::RigReadings& readings, runtime::RigCommands& commands) {
-        controller.Cycle(t_s, readings, commands);
+        // A stop request (SIGINT / SIGTERM on rig): the supervisor's safe stop, as on the CAN backend; ended held.
+        const bool stop = o.stop && o.stop->load(std::memory_order_relaxed);
+        if (stop && stop_t_s < 0) stop_t_s = t_s;
+        if (stop) {
+          stopped_readings = readings;
+          stopped_readings.io_fault = {1, "host: safe stop requested (signal)"};
+        }
+        controller.Cycle(t_s, stop ? stopped_readings : readings, commands);
         const control::ControllerOutput& out = controller.output();
         // The virtual user lands where the controller's virtual ground will be (terrain).
         for (int f = 0; f < 2; ++f)
@@ -362,7 +395,7 @@ ReplayResult RunReplay(const ReplayOptions& o) {
           r.ground_z_m[f].push_back(out.foot[static_cast<std::size_t>(f)].ground_z_m);
         }
         r.mode.push_back(static_cast<int>(out.mode));
-        return true;
+        return !(stop && (out.mode == control::SupervisorMode::kHeld || t_s - stop_t_s > 5.0));
       },
       lo, *timer);
   rig.Stop();
@@ -412,6 +445,7 @@ std::vector<std::string> WriteReplayOutputs(const ReplayResult& r) {
     std::ofstream f(dir + "/" + name);
     if (!f) throw InputError(dir + "/" + name + ": cannot write");
     f << doc->dump(2) << "\n";
+    CloseChecked(f, dir + "/" + name);
     written.push_back(dir + "/" + name);
   }
   return written;

@@ -55,10 +55,16 @@ struct ReplayOptions {
                                       // walked this many times end to end (steady walking, as in the paper)
   double duration_s = 0;              // 0: the trial's length x K
   bool realtime = false;              // true: sleep to wall-clock deadlines (forcebot rig --backend sim)
+  const std::atomic<bool>* stop = nullptr;  // polled every cycle: true -> the safe stop, the run ends once held
   double transition_window_s = 0.05;
   std::uint64_t seed = 1;
   std::string out_dir = "out/replay";
 };
+
+// A commanded walking speed (--walk-speed, 0: not given) must match the speed the virtual user walks at, the
+// trial's speed / time scale, within max(kSpeedToleranceMinMps, kSpeedToleranceFraction of it); else InputError.
+constexpr double kSpeedToleranceFraction = 0.10, kSpeedToleranceMinMps = 0.03;
+void CheckCommandedSpeed(double commanded_mps, double trial_speed_mps, double time_scale);
 
 struct ReplayResult {
   ReplayOptions options;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 #include "control/common/stats.hpp"
 #include "control/profile/profile_io.hpp"
 #include "design/gantry/gantry_model.hpp"
@@ -546,10 +547,12 @@ std::vector<std::string> WriteSizingOutputs(const SizeResult& r) {
   {
     auto f = open("sizing.json");
     f << SizingJson(r).dump(2) << "\n";
+    CloseChecked(f, written.back());
   }
   {
     auto f = open("sizing.md");
     f << SizingMarkdown(r);
+    CloseChecked(f, written.back());
   }
   const Candidate& cx = Chosen(r.x);
   const Candidate& cz = Chosen(r.z);
@@ -572,6 +575,7 @@ std::vector<std::string> WriteSizingOutputs(const SizeResult& r) {
                     sx.motor_torque_Nm[i], sz.motor_torque_Nm[i], sx.motor_speed_rpm[i], sz.motor_speed_rpm[i]);
       f << line;
     }
+    CloseChecked(f, written.back());
   }
   const std::string profile_path = (fs::path(r.options.out_dir) / "profile.yaml").string();
   profile::WriteProfile(r.chosen, profile_path);

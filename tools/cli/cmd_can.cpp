@@ -9,6 +9,8 @@
 //     naming the file and line.
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,9 +23,11 @@
 #include "control/can/bus_plan.hpp"
 #include "control/can/candump.hpp"
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 #include "control/profile/profile_io.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/trial_flags.hpp"
+#include "tools/output/output_dir.hpp"
 
 namespace forcebot::cli {
 
@@ -118,10 +122,16 @@ can::cia402::DriveUnits UnitsOf(const profile::Drivetrain& d) {
 
 int RunDecode(const CanFlags& f) {
   const ProfileAndLayout pl = LoadProfileAndLayout(f.profile);
+  std::error_code ec;
+  if (std::filesystem::is_directory(f.log, ec))
+    throw InputError(f.log + ": is a folder; expected a capture file written by `candump -l`");
   std::ifstream in(f.log);
-  if (!in) throw InputError(f.log + ": cannot open the capture");
-  const std::vector<can::CandumpRecord> records = can::ParseCandump(in, f.log);
+  if (!in) throw InputError(f.log + ": cannot open the capture: " + std::strerror(errno));
+  can::CandumpParseNotes parse_notes;
+  const std::vector<can::CandumpRecord> records = can::ParseCandump(in, f.log, &parse_notes);
+  if (in.bad()) throw InputError(f.log + ": read error: " + std::strerror(errno));
   can::DecodeOptions o;
+  o.origin = f.log;
   o.layout = &pl.layout;
   o.bus = f.bus;
   if (!f.ati_base.empty()) o.ati_base = ParseAtiBase(f.ati_base);
@@ -130,20 +140,18 @@ int RunDecode(const CanFlags& f) {
   o.units_z = UnitsOf(pl.profile.z.drivetrain);
   const can::DecodeResult r = can::DecodeCandump(records, o);
 
-  std::error_code ec;
-  std::filesystem::create_directories(f.out, ec);
-  if (ec) throw InputError(f.out + ": cannot create the output folder: " + ec.message());
-  const std::string forces = f.out + "/forces.csv", drives = f.out + "/drives.csv";
-  {
-    std::ofstream fo(forces);
-    if (!fo) throw InputError(forces + ": cannot write");
-    can::WriteForcesCsv(r, fo);
+  output::OutputDir out(f.out);  // lock, work folder; committed below once both tables are written in full
+  const std::string forces = out.Path() + "/forces.csv", drives = out.Path() + "/drives.csv";
+  for (const auto& [path, write] : {std::pair<std::string, void (*)(const can::DecodeResult&, std::ostream&)>{
+                                        forces, can::WriteForcesCsv},
+                                    {drives, can::WriteDrivesCsv}}) {
+    std::ofstream file(path);
+    if (!file) throw WriteError(path, errno);
+    write(r, file);
+    CloseChecked(file, path);
   }
-  {
-    std::ofstream dout(drives);
-    if (!dout) throw InputError(drives + ": cannot write");
-    can::WriteDrivesCsv(r, dout);
-  }
+  for (const auto& input : {f.log, f.profile}) out.AddInput(input);
+  out.Commit();
   std::size_t per_foot[2] = {0, 0};
   for (const auto& row : r.forces) ++per_foot[int(row.foot)];
   std::cout << "forcebot can decode: " << f.log << ": " << records.size() << " frames\n"
@@ -152,7 +160,10 @@ int RunDecode(const CanFlags& f) {
             << ", sensor axes)\n"
             << "  drive rows: " << r.drives.size() << "\n";
   for (const auto& n : r.notes) std::cout << "  " << n << "\n";
-  std::cout << "  wrote " << forces << "\n  wrote " << drives << "\n";
+  if (parse_notes.fd_lines)
+    std::cout << "  " << parse_notes.fd_lines << " CAN FD line(s) skipped (first at " << f.log << ":"
+              << parse_notes.first_fd_line << "): the rig's buses are classic CAN\n";
+  std::cout << "  wrote " << out.Final(forces) << "\n  wrote " << out.Final(drives) << "\n";
   return 0;
 }
 
@@ -175,7 +186,7 @@ void RegisterCan(CLI::App& app, Registry& registry) {
   decode->add_option("--ati-base", flags->ati_base, "sensor base ids if not the layout's: right=0x11,left=0x12");
   decode->add_option("--bus", flags->bus, "decode only this bus (layout name or interface)");
   decode->add_option("--tare-seconds", flags->tare_seconds, "bias from the first S seconds of readings (0: untared)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(bounds::TareSeconds());
   decode->add_option("--out", flags->out, "output folder")->required();
 
   registry.Add("can", [flags, plan, decode]() -> int {

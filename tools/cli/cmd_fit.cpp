@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 #include "control/profile/profile_io.hpp"
 #include "design/fit/fit_io.hpp"
 #include "design/fit/swing_reference.hpp"
@@ -21,6 +22,7 @@
 #include "design/replay/replay_job.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/trial_flags.hpp"
+#include "tools/output/output_dir.hpp"
 #include "tools/report/fit_report.hpp"
 
 namespace forcebot::cli {
@@ -37,12 +39,16 @@ struct FitFlags {
   bool trial_given = false;
   bool verify = true;
   bool report = true;
+  const output::OutputDir* txn = nullptr;  // --out's transaction (out is its work folder)
 };
 
-void PrintOutput(const fit::FitOutput& o) {
+// A path under the work folder as it is named once the run is committed.
+std::string Shown(const FitFlags& f, const std::string& path) { return f.txn ? f.txn->Final(path) : path; }
+
+void PrintOutput(const fit::FitOutput& o, const FitFlags& f) {
   if (!o.profile_note.empty()) std::cout << "  profile: " << o.profile_note << "\n";
   for (const auto& c : o.profile_changes) std::cout << "  changed " << c << "\n";
-  for (const auto& p : o.written) std::cout << "  wrote " << p << "\n";
+  for (const auto& p : o.written) std::cout << "  wrote " << Shown(f, p) << "\n";
 }
 
 int RunFitPlant(const FitFlags& f) {
@@ -54,8 +60,8 @@ int RunFitPlant(const FitFlags& f) {
     std::cout << "  " << a.axis << ": " << a.message << "\n";
     any |= a.identifiable;
   }
-  PrintOutput(r.output);
-  if (f.report) std::cout << "  report: " << report_jobs::WriteFitPlantReport(r, f.out).front() << "\n";
+  PrintOutput(r.output, f);
+  if (f.report) std::cout << "  report: " << Shown(f, report_jobs::WriteFitPlantReport(r, f.out).front()) << "\n";
   return any ? 0 : 3;
 }
 
@@ -63,7 +69,7 @@ int RunFitUserMass(const FitFlags& f) {
   if (f.log.empty()) throw InputError("fit user-mass: --log LOG.csv is required");
   const fit::UserMassReport r = fit::FitUserMassToDir(f.log, f.out, {}, f.profile);
   std::cout << "forcebot fit user-mass: " << f.log << ": " << r.fit.mass_kg << " kg\n";
-  PrintOutput(r.output);
+  PrintOutput(r.output, f);
   return 0;
 }
 
@@ -154,10 +160,11 @@ int RunFitAdmittance(const FitFlags& f) {
     if (!a->explanation.empty()) std::cout << "  " << a->axis << ": " << a->explanation << "\n";
     if (!a->transition.message.empty()) std::cout << "  " << a->axis << " transitions: " << a->transition.message << "\n";
   }
-  PrintOutput(r.output);
+  PrintOutput(r.output, f);
   if (!f.verify || !r.output.profile_written) {
     if (f.report)
-      std::cout << "  report: " << report_jobs::WriteFitAdmittanceReport(r, nlohmann::json(), f.out).front() << "\n";
+      std::cout << "  report: " << Shown(f, report_jobs::WriteFitAdmittanceReport(r, nlohmann::json(), f.out).front())
+                << "\n";
     return r.fit.x.feasible && r.fit.z.feasible ? 0 : 3;
   }
 
@@ -197,9 +204,10 @@ int RunFitAdmittance(const FitFlags& f) {
                               {"trial", trial_options.markers_path},
                               {"runs", check},
                               {"fitted_gains_ok", fitted_ok}};
-  std::ofstream(f.out + "/fit.json") << doc.dump(2) << "\n";
+  WriteFileChecked(f.out + "/fit.json", doc.dump(2) + "\n");
   if (f.report)
-    std::cout << "  report: " << report_jobs::WriteFitAdmittanceReport(r, doc["closed_loop_check"], f.out).front() << "\n";
+    std::cout << "  report: " << Shown(f, report_jobs::WriteFitAdmittanceReport(r, doc["closed_loop_check"], f.out).front())
+              << "\n";
   return r.fit.x.feasible && r.fit.z.feasible && fitted_ok ? 0 : 3;
 }
 
@@ -223,7 +231,7 @@ void RegisterFit(CLI::App& app, Registry& registry) {
   AddTrialFlags(adm, flags->trial);
   adm->add_option("--time-scale", flags->time_scale, "slow the trial K times (2.8: subject01 at 0.4 m/s)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(bounds::TimeScale());
   adm->add_flag("!--no-verify", flags->verify, "skip the closed-loop replays");
   adm->add_flag("!--no-report", flags->report, "skip the report page (report.html + report.md)");
   adm->add_option("--out", flags->out, "output folder")->capture_default_str();
@@ -232,11 +240,26 @@ void RegisterFit(CLI::App& app, Registry& registry) {
   mass->add_option("--profile", flags->profile, "base profile to update (default: the log's log.json)");
   mass->add_option("--out", flags->out, "output folder")->capture_default_str();
   registry.Add("fit", [flags, plant, adm, mass] {
-    if (plant->parsed()) return RunFitPlant(*flags);
-    if (mass->parsed()) return RunFitUserMass(*flags);
-    flags->trial_given = true;  // the trial (default: the shipped subject01) is the swing reference
-    (void)adm;
-    return RunFitAdmittance(*flags);
+    // --out's transaction: the fit writes into a work folder (with the earlier fit.json carried over, as fits
+    // merge), committed in place when the fit has run.
+    output::OutputDir out(flags->out);
+    out.CarryOver("fit.json");
+    FitFlags f = *flags;
+    f.out = out.Path();
+    f.txn = &out;
+    for (const auto& in : {f.log, f.profile, f.trial.options.markers_path, f.trial.options.grf_path}) out.AddInput(in);
+    int rc = 0;
+    if (plant->parsed()) {
+      rc = RunFitPlant(f);
+    } else if (mass->parsed()) {
+      rc = RunFitUserMass(f);
+    } else {
+      f.trial_given = true;  // the trial (default: the shipped subject01) is the swing reference
+      (void)adm;
+      rc = RunFitAdmittance(f);
+    }
+    out.Commit();
+    return rc;
   });
 }
 

@@ -6,6 +6,8 @@
 
 #include "reports/progress.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/flag_bounds.hpp"
+#include "tools/output/output_dir.hpp"
 #include "tools/report/render_job.hpp"
 
 namespace forcebot::cli {
@@ -26,7 +28,8 @@ int RunRender(const RenderFlags& f) {
   report_jobs::RenderJobOptions o;
   o.log_path = f.log;
   o.profile_path = f.profile;
-  o.out_dir = f.out;
+  output::OutputDir out(f.out);  // lock, work folder; Commit below puts it in place
+  o.out_dir = out.Path();
   o.every = f.every;
   o.width_px = f.width_px;
   o.height_px = f.height_px;
@@ -40,14 +43,16 @@ int RunRender(const RenderFlags& f) {
     if (progress) progress->Advance();
   };
   const report_jobs::RenderJobResult r = report_jobs::RunRenderJob(o);
+  for (const auto& in : {f.log, f.profile}) out.AddInput(in);
+  out.Commit();
   if (progress) progress->Finish();
   std::cout << "forcebot render: " << f.log << " (" << r.cycles << " cycles), every " << f.every << " cycles, "
             << f.width_px << "x" << f.height_px << " px, geometry from " << r.profile_source << "\n"
             << "  renderer: " << r.renderer << "\n"
-            << "  wrote " << r.frames.size() << " frames: " << (r.frames.empty() ? std::string() : r.frames.front())
-            << (r.frames.size() > 1 ? " ... " + r.frames.back() : std::string()) << "\n";
+            << "  wrote " << r.frames.size() << " frames: " << (r.frames.empty() ? std::string() : out.Final(r.frames.front()))
+            << (r.frames.size() > 1 ? " ... " + out.Final(r.frames.back()) : std::string()) << "\n";
   if (!r.mp4_path.empty())
-    std::cout << "  wrote " << r.mp4_path << " (" << r.fps << " frames per second)\n";
+    std::cout << "  wrote " << out.Final(r.mp4_path) << " (" << r.fps << " frames per second)\n";
   else
     std::cout << "  no MP4: " << r.mp4_note << "\n";
   return 0;
@@ -66,12 +71,14 @@ void RegisterRender(CLI::App& app, Registry& registry) {
   cmd->add_option("--profile", flags->profile,
                   "rig profile for the geometry (default: the profile in log.json beside the log)");
   cmd->add_option("--out", flags->out, "output folder for the frames")->capture_default_str();
-  cmd->add_option("--every", flags->every, "render every Nth control cycle")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--every", flags->every, "render every Nth control cycle")->capture_default_str()
+      ->check(WholeWithin(1, 1000000, "render every Nth control cycle"));
   cmd->add_option("--width", flags->width_px, "frame width [px]")->capture_default_str()->check(CLI::Range(64, 4096));
   cmd->add_option("--height", flags->height_px, "frame height [px] (a 30 px caption is added below)")
       ->capture_default_str()
       ->check(CLI::Range(64, 4096));
-  cmd->add_option("--trace-s", flags->trace_s, "length of each platform's trace [s]")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--trace-s", flags->trace_s, "length of each platform's trace [s]")->capture_default_str()
+      ->check(Within(0, 60, "s", "the platform trace length"));
   cmd->add_flag("--no-mp4", flags->no_mp4, "PNG frames only, even when ffmpeg is installed");
   registry.Add("render", [flags] { return RunRender(*flags); });
 }

@@ -7,11 +7,14 @@
 
 #include "control/common/input_error.hpp"
 #include "control/runtime/loop.hpp"
+#include "control/runtime/stop_signal.hpp"
 #include "design/replay/replay_job.hpp"
 #include "reports/progress.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/profile_checks.hpp"
 #include "tools/cli/rig_can.hpp"
 #include "tools/cli/trial_flags.hpp"
+#include "tools/output/output_dir.hpp"
 #include "tools/report/replay_report.hpp"
 
 namespace forcebot::cli {
@@ -42,15 +45,17 @@ void AddReplayFlags(CLI::App* cmd, ReplayFlags& f) {
   cmd->add_option("--speed-mode", f.speed_mode, "fixed | dynamic (default: the profile's walking.speed_mode)")
       ->check(CLI::IsMember({"fixed", "dynamic"}));
   cmd->add_option("--walk-speed", f.walk_speed_mps,
-                  "fixed walking speed [m/s] (default: the trial's speed / time scale)");
+                  "fixed walking speed [m/s] (default: the trial's speed / time scale)")
+      ->check(bounds::WalkingSpeed());
   cmd->add_option("--time-scale", f.time_scale, "slow the trial down K times (2.8: subject01 at 0.4 m/s)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(bounds::TimeScale());
   cmd->add_option("--cycles", f.cycles, "walk the trial's first whole gait cycle this many times (steady walking)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
-  cmd->add_option("--duration", f.duration_s, "loop time to run [s] (default: the slowed trial's length)");
-  cmd->add_option("--seed", f.seed, "sensor-noise seed")->capture_default_str();
+  cmd->add_option("--duration", f.duration_s, "loop time to run [s] (default: the slowed trial's length)")
+      ->check(bounds::Duration());
+  cmd->add_option("--seed", f.seed, "sensor-noise seed")->capture_default_str()->check(bounds::Seed());
   cmd->add_option("--out", f.out, "output folder")->capture_default_str();
   cmd->add_flag("--no-report", f.no_report, "skip the report page (report.html, report.md and its PNGs)");
 }
@@ -75,9 +80,16 @@ int RunReplayCommand(const ReplayFlags& f, bool realtime) {
   if (realtime) {
     for (const auto& w : runtime::SetupRealtime(80)) std::cerr << "forcebot rig: warning: " << w << "\n";
   }
+  // rig: live (its log is streamed in place, readable after a crash); replay: a work folder swapped in at the end.
+  CheckProfileForRun(f.profile);  // admittance stable for the profile's whole user box, before anything runs
+  output::OutputDir out(f.out, realtime ? output::OutputDir::Mode::kLive : output::OutputDir::Mode::kBatch);
+  replay::ReplayOptions options = Resolve(f, realtime);
+  options.out_dir = out.Path();
+  if (realtime) options.stop = runtime::InstallStopSignalHandlers();  // SIGINT / SIGTERM: safe stop, then outputs
+  for (const auto& in : {options.trial.markers_path, options.trial.grf_path, f.profile}) out.AddInput(in);
   reports::Progress progress(realtime ? "forcebot rig" : "forcebot replay",
                              1 + (f.no_report ? 0 : report_jobs::kReplayReportSteps));
-  const replay::ReplayResult r = replay::RunReplay(Resolve(f, realtime));
+  const replay::ReplayResult r = replay::RunReplay(options);
   progress.Advance();
   auto written = replay::WriteReplayOutputs(r);
   std::string report_path;
@@ -88,6 +100,7 @@ int RunReplayCommand(const ReplayFlags& f, bool realtime) {
     written.insert(written.end(), pages.begin(), pages.begin() + 2);  // report.html, report.md (PNGs beside)
     report_path = pages.front();
   }
+  out.Commit();
   progress.Finish();
   const auto& m = r.metrics;
   std::cout << "forcebot " << (realtime ? "rig --backend sim" : "replay") << ": " << r.trial_name << ", time scale "
@@ -106,8 +119,8 @@ int RunReplayCommand(const ReplayFlags& f, bool realtime) {
             << m["travel_z_m"] << " m\n"
             << "  limit violations " << m["limit_violations"] << ", safe stops " << m["safe_stops"] << " ("
             << m["fault_name"].get<std::string>() << ")\n";
-  for (const auto& p : written) std::cout << "  wrote " << p << "\n";
-  if (!report_path.empty()) std::cout << "  report: " << report_path << "\n";
+  for (const auto& p : written) std::cout << "  wrote " << out.Final(p) << "\n";
+  if (!report_path.empty()) std::cout << "  report: " << out.Final(report_path) << "\n";
   return m["safe_stops"].get<int>() == 0 && m["limit_violations"].get<int>() == 0 ? 0 : 3;
 }
 

@@ -12,6 +12,7 @@
 #include "reports/progress.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/trial_flags.hpp"
+#include "tools/output/output_dir.hpp"
 #include "tools/report/sizing_report.hpp"
 
 namespace forcebot::cli {
@@ -38,7 +39,8 @@ int RunSize(const SizeFlags& f) {
   o.load.model = sizing::ParseLoadModel(f.load_model);
   o.load.design_mass_kg = f.design_mass_kg;
   o.load.ramp_s = f.ramp_s;
-  o.out_dir = f.out;
+  output::OutputDir out(f.out);  // lock, work folder; Commit below puts it in place
+  o.out_dir = out.Path();
   if (!f.margins_file.empty()) {
     std::ifstream in(f.margins_file);
     if (!in) throw InputError("--margins " + f.margins_file + ": cannot read");
@@ -58,6 +60,8 @@ int RunSize(const SizeFlags& f) {
     written.insert(written.end(), pages.begin(), pages.begin() + 2);  // report.html, report.md (PNGs beside)
     report_path = pages.front();
   }
+  for (const auto& in : {o.trial.markers_path, o.trial.grf_path, f.profile, f.catalog, f.margins_file}) out.AddInput(in);
+  out.Commit();
   progress.Finish();
   const auto line = [&](const sizing::AxisResult& a) {
     const sizing::Candidate* c = a.selected;
@@ -80,8 +84,8 @@ int RunSize(const SizeFlags& f) {
             << sizing::FormatNumber(r.x.workspace.limit) << " m, z " << sizing::FormatNumber(r.z.workspace.demand)
             << " of " << sizing::FormatNumber(r.z.workspace.limit) << " m: "
             << (r.x.workspace.passes && r.z.workspace.passes ? "fits" : "DOES NOT FIT") << "\n";
-  for (const auto& p : written) std::cout << "  wrote " << p << "\n";
-  if (!report_path.empty()) std::cout << "  report: " << report_path << "\n";
+  for (const auto& p : written) std::cout << "  wrote " << out.Final(p) << "\n";
+  if (!report_path.empty()) std::cout << "  report: " << out.Final(report_path) << "\n";
   return r.passes ? 0 : 3;
 }
 
@@ -99,9 +103,12 @@ void RegisterSize(CLI::App& app, Registry& registry) {
   cmd->add_option("--load-model", flags->load_model, "grf (measured GRF scaled to the design user) or ramp (the paper's)")
       ->capture_default_str()
       ->check(CLI::IsMember({"grf", "ramp"}));
-  cmd->add_option("--design-mass", flags->design_mass_kg, "design user mass [kg]")->capture_default_str();
+  cmd->add_option("--design-mass", flags->design_mass_kg, "design user mass [kg]")
+      ->capture_default_str()
+      ->check(bounds::DesignMass());
   cmd->add_option("--ramp-s", flags->ramp_s, "ramp time of the ramp load model at stance transitions [s]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(bounds::RampSeconds());
   cmd->add_option("--margins", flags->margins_file, "YAML with peak_torque, rms_torque, speed, inertia_ratio, workspace_m");
   cmd->add_option("--out", flags->out, "output folder")->capture_default_str();
   cmd->add_flag("--no-report", flags->no_report, "skip the report page (report.html, report.md and its PNGs)");

@@ -10,6 +10,7 @@
 
 #include "control/common/input_error.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/output/output_dir.hpp"
 
 namespace {
 
@@ -18,6 +19,9 @@ int RunCommandLine(const std::vector<std::string>& args) {
   CLI::App app{"forcebot"};
   forcebot::cli::Registry registry;
   forcebot::cli::RegisterAll(app, registry);
+  std::vector<std::string> command_line{"forcebot"};
+  command_line.insert(command_line.end(), args.begin(), args.end());
+  forcebot::output::SetCommandLine(command_line);  // this step's own line in its manifest.json
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes a reversed vector
   app.parse(reversed);
   return registry.Run(app.get_subcommands().front()->get_name());
@@ -47,6 +51,8 @@ int RunPipeline() {
 int main(int argc, char** argv) {
   CLI::App app{"forcebot: sizing, gain fitting, mocap replay and rig control for the ForceBot locomotion interface"};
   app.require_subcommand(0, 1);
+  app.set_version_flag("--version", forcebot::output::VersionLine());
+  forcebot::output::SetCommandLine(argc, argv);
   forcebot::cli::Registry registry;
   forcebot::cli::RegisterAll(app, registry);
   try {

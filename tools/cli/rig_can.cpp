@@ -17,11 +17,14 @@
 #include "control/can/rig_io.hpp"
 #include "control/can/socketcan_bus.hpp"
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 #include "control/core/controller.hpp"
 #include "control/profile/profile_io.hpp"
 #include "control/runtime/loop.hpp"
 #include "control/runtime/rig_controller.hpp"
 #include "control/runtime/rig_log.hpp"
+#include "tools/cli/profile_checks.hpp"
+#include "tools/output/output_dir.hpp"
 
 namespace forcebot::cli {
 
@@ -50,6 +53,7 @@ int RunRigCan(const RigCanOptions& o) {
   const char* who = "forcebot rig --backend can";
   // 1. Everything that can be checked before touching a bus.
   const profile::RigProfile prof = profile::LoadProfileOrThrow(o.profile);
+  CheckAdmittanceStable(prof, o.profile);  // stable for the profile's whole user box, before any bus is opened
   if (prof.bus_yaml.empty()) {
     throw InputError(o.profile + ": no `bus:` section: the CAN bus layout (control/can/default_bus.yaml) is needed");
   }
@@ -102,13 +106,14 @@ int RunRigCan(const RigCanOptions& o) {
   can::MonotonicBusClock clock;
   can::CanRigBackend backend(layout, buses, &clock, bo);
   std::string error;
-  std::filesystem::create_directories(o.out_dir);
-  const std::string report_path = o.out_dir + "/can_report.json";
+  output::OutputDir out(o.out_dir, output::OutputDir::Mode::kLive);  // lock; the log is written in place
+  out.AddInput(o.profile);
+  const std::string report_path = out.Path() + "/can_report.json";
   auto write_report = [&](const nlohmann::json& extra) {
     nlohmann::json j = backend.Report();
     j["profile"] = o.profile;
     for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
-    std::ofstream(report_path) << j.dump(2) << "\n";
+    WriteFileChecked(report_path, j.dump(2) + "\n");
   };
   if (!backend.Start(error)) {
     std::cerr << who << ": " << error;
@@ -126,13 +131,15 @@ int RunRigCan(const RigCanOptions& o) {
   so.activate = !o.dry_run;
   so.realtime = true;
   const double log_s = std::fmin(so.duration_s + so.max_stop_s + 1.0, kLogSeconds);
-  runtime::RigLog log(static_cast<std::size_t>(log_s / so.period_s) + 1);
+  runtime::RigLog log(runtime::CheckedLogRows(log_s, so.period_s, "rig --backend can"));
+  log.StreamTo(out.Path() + "/log.csv");  // readable up to the last 20 ms after a crash
   std::cerr << who << ": running" << (o.dry_run ? " (dry run: drives not enabled)" : "")
             << (o.duration_s > 0 ? " for " + std::to_string(o.duration_s) + " s" : " until SIGINT / SIGTERM") << "\n";
   const can::CanSessionResult res = can::RunCanSession(backend, controller, so, &g_stop, &log);
   backend.Stop();
 
-  runtime::WriteRigLogCsv(log.rows(), o.out_dir + "/log.csv");
+  log.FinishStream();
+  runtime::WriteRigLogCsv(log.rows(), out.Path() + "/log.csv");
   const bool clean_stop = res.fault == control::FaultCode::kIoFault &&
                           res.reason.rfind("host: safe stop requested", 0) == 0;
   write_report({{"loop",
@@ -151,7 +158,8 @@ int RunRigCan(const RigCanOptions& o) {
             << (res.reason.empty() ? "no reason" : res.reason) << "), supervisor " << control::ModeName(res.mode)
             << "\n  shutdown: " << can::StopOutcomeName(backend.Outcome()) << "\n";
   if (!clean_stop) std::cout << "  stop faults:\n" << backend.FaultReport();
-  std::cout << "  wrote " << report_path << "\n  wrote " << o.out_dir << "/log.csv\n";
+  out.Commit();
+  std::cout << "  wrote " << report_path << "\n  wrote " << out.Path() << "/log.csv\n";
   return clean_stop && backend.Outcome() == can::StopOutcome::kDisabled ? 0 : 3;
 }
 

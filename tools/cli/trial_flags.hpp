@@ -7,6 +7,7 @@
 #include <string>
 
 #include "design/mocap/trial.hpp"
+#include "tools/cli/flag_bounds.hpp"
 
 namespace forcebot::cli {
 
@@ -32,9 +33,9 @@ inline void AddTrialFlags(CLI::App* cmd, TrialFlags& f) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--grf", f.options.grf_path, "ground reaction forces (.mot/.sto); default: the trial's own when --trial is not given");
   cmd->add_option("--subject-mass", f.subject_mass_kg, "subject mass [kg]; default: data/mocap/trials.yaml, else estimated from the GRF")
-      ->check(CLI::PositiveNumber);
+      ->check(bounds::SubjectMass());
   cmd->add_option("--speed", f.speed_mps, "walking speed [m/s]; default: from the pelvis (overground) or the stance foot (treadmill)")
-      ->check(CLI::PositiveNumber);
+      ->check(bounds::WalkingSpeed());
   cmd->add_option("--treadmill", f.treadmill, "yes|no: the lab frame is the treadmill frame; default: decided from the pelvis drift")
       ->check(CLI::IsMember({"yes", "no"}));
   cmd->add_option("--right-heel", f.options.right_heel, "right heel marker name");
@@ -43,7 +44,7 @@ inline void AddTrialFlags(CLI::App* cmd, TrialFlags& f) {
   cmd->add_option("--left-toe", f.options.left_toe, "left toe marker name");
   cmd->add_option("--cutoff-hz", f.options.cutoff_hz, "marker low-pass cutoff [Hz] (zero-lag 4th-order Butterworth)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(bounds::CutoffHz());
 }
 
 // The options as the ingest wants them: defaults resolved, "not given" as std::nullopt.

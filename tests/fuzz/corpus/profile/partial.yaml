@@ -1,0 +1,2 @@
+axes:
+  x: {drivetrain: {gear_ratio: 3}}
