@@ -45,7 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   fc::RigIoFaults faults;
   fc::MemoryBus bus;
 
-  fc::AtiConfig ati_config;
+  fc::ati::AtiConfig ati_config;
   ati_config.base_id = bus_entry.ati.empty() ? 0x11 : bus_entry.ati.front().base_id;
   fc::ati::AtiSensor ati(ati_config, &faults);
   ati.BeginStartup(0.0);
