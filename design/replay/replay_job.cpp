@@ -1,6 +1,7 @@
 #include "design/replay/replay_job.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 
 #include "control/can/bus_layout.hpp"
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 #include "control/core/controller.hpp"
 #include "control/profile/profile_io.hpp"
 #include "control/runtime/rig_controller.hpp"
@@ -128,6 +130,25 @@ sim::UserMotion MotionForReplay(const mocap::Trial& trial, int cycles, std::stri
   return out;
 }
 
+void CheckCommandedSpeed(double commanded_mps, double trial_speed_mps, double time_scale) {
+  if (!(commanded_mps > 0)) return;  // not given: the rig walks at the virtual user's own speed
+  const double user_mps = trial_speed_mps / time_scale;
+  // The virtual user steps at the trial's speed / K. A belt speed off by more than this slides the stance foot
+  // against the platform, about 0.05 m over a 0.6 s stance at 0.03 m/s and 10 %, and the user feels that slide
+  // as force: the run would measure the mismatch, not the controller.
+  const double tolerance_mps = std::max(kSpeedToleranceMinMps, kSpeedToleranceFraction * user_mps);
+  if (std::abs(commanded_mps - user_mps) > tolerance_mps) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "--walk-speed %.3g m/s: the virtual user walks the trial at %.3g m/s (its %.3g m/s / --time-scale "
+                  "%.3g); the commanded speed must be within %.2g m/s of it (10 %%, at least 0.03 m/s), or the stance "
+                  "foot slides against the platform: give --time-scale %.3g to walk it at %.3g m/s",
+                  commanded_mps, user_mps, trial_speed_mps, time_scale, tolerance_mps, trial_speed_mps / commanded_mps,
+                  commanded_mps);
+    throw InputError(buf);
+  }
+}
+
 namespace {
 
 // The controller's parameters for this run: the profile's, with the options' speed mode, fixed speed and terrain.
@@ -138,7 +159,9 @@ control::ControllerParams ParamsForRun(const profile::RigProfile& profile, const
   else if (mode == "fixed") params.speed.mode = control::SpeedMode::kFixed;
   else throw InputError("--speed-mode: '" + mode + "' (expected fixed or dynamic)");
   params.speed.fixed_speed_mps = o.speed_mps > 0 ? o.speed_mps : trial.walking_speed_mps / o.time_scale;
-  if (params.speed.fixed_speed_mps > params.speed.max_speed_mps + 1e-9 && params.speed.mode == control::SpeedMode::kFixed)
+  CheckCommandedSpeed(o.speed_mps, trial.walking_speed_mps, o.time_scale);
+  if (params.speed.fixed_speed_mps > params.speed.max_speed_mps + 1e-9 &&
+      (params.speed.mode == control::SpeedMode::kFixed || o.speed_mps > 0))  // the cap holds for --walk-speed too
     throw InputError("walking speed " + std::to_string(params.speed.fixed_speed_mps) + " m/s is above the cap " +
                      std::to_string(params.speed.max_speed_mps) +
                      " m/s (walking.max_speed_mps): slow the trial with --time-scale or give --speed");
@@ -181,6 +204,7 @@ struct EndOfRun {
 // ground and mode, and the measured run's stop cause.
 void RunClosedLoop(runtime::RigBackend& backend, sim::SimRig& rig, const control::ControllerParams& params,
                    double duration_s, bool activate, bool end_of_run, ReplayResult& r, EndOfRun& end) {
+  const ReplayOptions& o = r.options;  // out_dir (the streamed log) and the stop request (SIGINT / SIGTERM)
   runtime::RigController controller(params, 0.0);
   if (activate) controller.RequestActivate();
   runtime::LoopOptions lo;
@@ -188,18 +212,26 @@ void RunClosedLoop(runtime::RigBackend& backend, sim::SimRig& rig, const control
   lo.duration_s = duration_s + (end_of_run ? kEndOfRunMaxS : 0.0);
   lo.realtime = r.options.realtime;
   std::string& run_cause = r.fault_cause;
-  const auto cycles = static_cast<std::size_t>(duration_s / lo.period_s + 1.5);
+  const std::size_t cycles = runtime::CheckedLogRows(duration_s, lo.period_s, "the run (--duration / --time-scale)");
   runtime::RigLog log(cycles);
+  if (o.realtime) log.StreamTo(o.out_dir + "/log.csv");  // rig: readable up to the last 20 ms after a crash
   for (int f = 0; f < 2; ++f) {
     r.true_stance[f].reserve(cycles);
     r.ground_z_m[f].reserve(cycles);
   }
   r.mode.reserve(cycles);
   auto timer = std::make_unique<runtime::StepTimer>();
+  double stop_t_s = -1.0;
   r.loop = runtime::RunLoop(
       backend,
       [&](double t_s, const runtime::RigReadings& readings, runtime::RigCommands& commands) {
         if (t_s >= duration_s) return end.Cycle(t_s, rig, controller, readings, commands);
+        // A stop request (SIGINT / SIGTERM on rig): the supervisor's safe stop with cause signal; ended held.
+        const bool stop = o.stop && o.stop->load(std::memory_order_relaxed);
+        if (stop && stop_t_s < 0) {
+          stop_t_s = t_s;
+          controller.RequestStop(control::StopCause::kSignal);
+        }
         controller.Cycle(t_s, readings, commands);
         const control::ControllerOutput& out = controller.output();
         // The virtual user lands where the controller's virtual ground will be (terrain).
@@ -216,7 +248,7 @@ void RunClosedLoop(runtime::RigBackend& backend, sim::SimRig& rig, const control
           r.stop_cause = out.stop_cause;
           run_cause = out.cause_name;  // (the one allocation of a stopped run; never in a good one)
         }
-        return true;
+        return !(stop && (out.mode == control::SupervisorMode::kHeld || t_s - stop_t_s > 5.0));
       },
       lo, *timer);
   r.rows = log.rows();
@@ -359,12 +391,14 @@ std::vector<std::string> WriteReplayOutputs(const ReplayResult& r) {
     std::ofstream f(dir + "/" + name);
     if (!f) throw InputError(dir + "/" + name + ": cannot write");
     f << doc.dump(2) << "\n";
+    CloseChecked(f, dir + "/" + name);
     written.push_back(dir + "/" + name);
   }
   if (r.can_report) {
     std::ofstream f(dir + "/can.json");
     if (!f) throw InputError(dir + "/can.json: cannot write");
     f << r.can_report->dump(2) << "\n";
+    CloseChecked(f, dir + "/can.json");
     written.push_back(dir + "/can.json");
   }
   return written;
