@@ -134,23 +134,17 @@ TEST(FitEndToEnd, AdmittanceFitVerifiedInClosedLoop) {
   ASSERT_TRUE(loaded.ok()) << forcebot::profile::FormatProblems(loaded.problems, loaded.path);
 
   // The verdict recomputed here, not read from the program's flags: replays of our own, with the written
-  // profile and the stiffest, least damped user of its box, fitted gains against the paper's 8 kg / 4 N·s/m,
+  // profile and the stiffest, least damped user of its box, fitted gains against the paper's controller
+  // (replay --controller paper: 8 kg / 4 N·s/m, forward Euler),
   // judged from the logs by the spectral measure above.
   const auto replay = [&](const forcebot::profile::RigProfile& base, bool paper, const std::string& name) {
     forcebot::profile::RigProfile p = base;
     p.user.leg_stiffness_N_per_m = p.user.leg_stiffness_max_N_per_m;
     p.user.leg_damping_Ns_per_m = p.user.leg_damping_min_Ns_per_m;
-    if (paper) {
-      for (auto* a : {&p.x, &p.z}) {
-        a->admittance.mass_kg = 8.0;
-        a->admittance.damping_Ns_per_m = 4.0;
-        a->admittance.transition_window_s = 0;
-      }
-    }
-    const std::string dir = Temp("verify_" + name);
-    fs::create_directories(dir);
-    forcebot::profile::WriteProfile(p, dir + "/profile.yaml");
-    const int replay_rc = RunCli("replay --profile " + dir + "/profile.yaml --time-scale 2.8 --no-report --out " + dir);
+    const std::string dir = Temp("verify_" + name), profile_path = Temp("verify_" + name + ".yaml");
+    forcebot::profile::WriteProfile(p, profile_path);
+    const int replay_rc = RunCli("replay --profile " + profile_path + (paper ? " --controller paper" : "") +
+                                 " --time-scale 2.8 --no-report --out " + dir);
     EXPECT_TRUE(replay_rc == 0 || replay_rc == 3) << name << ": replay exit " << replay_rc;
     return ReadLog(dir + "/log.csv");
   };

@@ -170,7 +170,7 @@ TEST(ReplayOutputs, LogAndSidecarsAreWritten) {
   std::getline(f, header);
   EXPECT_EQ(header,
             "t_s,r_phase,r_fx_N,r_fz_N,r_x_m,r_z_m,r_vx_mps,r_vz_mps,r_vx_cmd_mps,r_vz_cmd_mps,l_phase,l_fx_N,l_fz_N,"
-            "l_x_m,l_z_m,l_vx_mps,l_vz_mps,l_vx_cmd_mps,l_vz_cmd_mps,walk_speed_mps,travel_x_m,travel_z_m,fault");
+            "l_x_m,l_z_m,l_vx_mps,l_vz_mps,l_vx_cmd_mps,l_vz_cmd_mps,walk_speed_mps,travel_x_m,travel_z_m,fault,stop");
   const nlohmann::json replay = nlohmann::json::parse(std::ifstream(o.out_dir + "/replay.json"));
   for (const char* k : {"phase_agreement", "heel_strike_latency_ms_median", "swing_force_p95_N", "swing_force_peak_N",
                         "swing_tracking_error_p95_mps", "transition_tracking_error_peak_mps", "walk_speed_true_mps",

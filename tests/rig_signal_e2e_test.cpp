@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "control/core/supervisor.hpp"
 #include "control/runtime/rig_log.hpp"
 
 namespace fs = std::filesystem;
@@ -82,8 +83,9 @@ TEST(RigSignals, SigtermRunsTheSafeStopAndWritesCompleteOutputs) {
   const forcebot::runtime::RigLogTable log = forcebot::runtime::ReadRigLogCsv(out + "/log.csv");
   EXPECT_EQ(log.torn_line, 0);       // a whole file
   EXPECT_LT(log.rows, 100000u);       // ended by the signal, not the 100 s
-  // Ended by the safe stop: the supervisor's fault latched, every axis commanded to rest (held, not dropped).
-  EXPECT_NE(log.Column("fault").back(), 0.0);
+  // Ended by the safe stop the signal asked for (no fault), every axis commanded to rest (held, not dropped).
+  EXPECT_EQ(log.Column("stop").back(), static_cast<double>(forcebot::control::StopCause::kSignal));
+  EXPECT_EQ(log.Column("fault").back(), 0.0);
   for (const char* c : {"r_vx_cmd_mps", "r_vz_cmd_mps", "l_vx_cmd_mps", "l_vz_cmd_mps"})
     EXPECT_NEAR(log.Column(c).back(), 0.0, 1e-6) << c;
   fs::remove_all(s);

@@ -61,6 +61,7 @@ RigLogRow MakeLogRow(const RigReadings& r, const control::ControllerOutput& out)
   row.travel_x_m = out.travel_x_m;
   row.travel_z_m = out.travel_z_m;
   row.fault = static_cast<int>(out.fault);
+  row.stop = static_cast<int>(out.stop_cause);
   return row;
 }
 

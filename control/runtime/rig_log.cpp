@@ -26,7 +26,8 @@ const char* const kRigLogColumns[] = {
     "t_s",         "r_phase",      "r_fx_N",       "r_fz_N",       "r_x_m",        "r_z_m",
     "r_vx_mps",    "r_vz_mps",     "r_vx_cmd_mps", "r_vz_cmd_mps", "l_phase",      "l_fx_N",
     "l_fz_N",      "l_x_m",        "l_z_m",        "l_vx_mps",     "l_vz_mps",     "l_vx_cmd_mps",
-    "l_vz_cmd_mps", "walk_speed_mps", "travel_x_m", "travel_z_m",   "fault"};
+    "l_vz_cmd_mps", "walk_speed_mps", "travel_x_m", "travel_z_m",   "fault",
+    "stop"};
 const std::size_t kRigLogNumColumns = sizeof(kRigLogColumns) / sizeof(kRigLogColumns[0]);
 
 namespace {
@@ -37,10 +38,10 @@ int FormatRow(const RigLogRow& r, char* buf, std::size_t n) {
   const RigLogFoot& b = r.l;
   return std::snprintf(buf, n,
                        "%.6f,%d,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
-                       "%.6f,%.6f,%.6f,%d\n",
+                       "%.6f,%.6f,%.6f,%d,%d\n",
                        r.t_s, a.phase, a.fx_N, a.fz_N, a.x_m, a.z_m, a.vx_mps, a.vz_mps, a.vx_cmd_mps, a.vz_cmd_mps,
                        b.phase, b.fx_N, b.fz_N, b.x_m, b.z_m, b.vx_mps, b.vz_mps, b.vx_cmd_mps, b.vz_cmd_mps,
-                       r.walk_speed_mps, r.travel_x_m, r.travel_z_m, r.fault);
+                       r.walk_speed_mps, r.travel_x_m, r.travel_z_m, r.fault, r.stop);
 }
 
 std::string HeaderLine() {

@@ -32,7 +32,8 @@ struct RigLogRow {
   RigLogFoot r, l;
   double walk_speed_mps = 0;
   double travel_x_m = 0, travel_z_m = 0;
-  int fault = 0;
+  int fault = 0;  // the supervisor's first latched FaultCode (0: none)
+  int stop = 0;   // why the rig is stopping or held: the StopCause (0: not stopping)
 };
 
 // A preallocated log: Append never allocates; rows past the capacity are counted as dropped.

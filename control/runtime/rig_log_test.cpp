@@ -41,6 +41,7 @@ RigLogRow Row(std::size_t i) {
   r.r.fx_N = 0.5 * static_cast<double>(i);
   r.l.vz_cmd_mps = -0.001 * static_cast<double>(i);
   r.fault = i % 7 == 0 ? 2 : 0;
+  r.stop = i % 5 == 0 ? 4 : 0;
   return r;
 }
 

@@ -153,7 +153,7 @@ TEST(RigLog, CsvRoundTripWithExactColumns) {
   std::getline(f, header);
   EXPECT_EQ(header,
             "t_s,r_phase,r_fx_N,r_fz_N,r_x_m,r_z_m,r_vx_mps,r_vz_mps,r_vx_cmd_mps,r_vz_cmd_mps,l_phase,l_fx_N,l_fz_N,"
-            "l_x_m,l_z_m,l_vx_mps,l_vz_mps,l_vx_cmd_mps,l_vz_cmd_mps,walk_speed_mps,travel_x_m,travel_z_m,fault");
+            "l_x_m,l_z_m,l_vx_mps,l_vz_mps,l_vx_cmd_mps,l_vz_cmd_mps,walk_speed_mps,travel_x_m,travel_z_m,fault,stop");
   const RigLogTable t = ReadRigLogCsv(path);
   EXPECT_EQ(t.rows, 100u);
   EXPECT_NEAR(t.dt_s, 0.001, 1e-9);

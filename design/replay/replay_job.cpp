@@ -356,6 +356,8 @@ nlohmann::json ReplayJson(const ReplayResult& r) {
   m["stop_cause"] = control::StopCauseName(r.stop_cause);
   m["fault_cause"] = r.fault_cause;
   m["admittance"] = {{"x", AdmittanceJson(r.profile.x.admittance)}, {"z", AdmittanceJson(r.profile.z.admittance)}};
+  m["controller"] = r.options.controller;
+  if (!r.options.controller_note.empty()) m["controller_note"] = r.options.controller_note;
   return m;
 }
 

@@ -55,6 +55,10 @@ struct ReplayOptions {
   bool dry_run = false;               // can-sim: start up to Ready to switch on, never enable, never activate
   const std::atomic<bool>* stop = nullptr;  // polled every cycle: true -> the safe stop, the run ends once held
   double transition_window_s = 0.05;
+  // Whose controller ran: "profile" (the profile's own gains and laws) or "paper" (WithPaperController,
+  // paper_controller.hpp); with controller_note, e.g. why a paper run was let through the stability check.
+  std::string controller = "profile";
+  std::string controller_note;
   std::uint64_t seed = 1;
   std::string out_dir = "out/replay";
 };

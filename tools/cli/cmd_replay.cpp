@@ -9,8 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "control/common/input_error.hpp"
+#include "control/profile/profile_io.hpp"
 #include "control/runtime/loop.hpp"
 #include "control/runtime/stop_signal.hpp"
+#include "design/replay/paper_controller.hpp"
 #include "design/replay/replay_job.hpp"
 #include "reports/draw/progress.hpp"
 #include "tools/cli/commands.hpp"
@@ -36,6 +38,7 @@ struct ReplayFlags {
   std::uint64_t seed = 1;
   std::string out = "out/replay";
   std::string backend = "sim";
+  std::string controller = "profile";
   bool no_report = false;
 };
 
@@ -61,6 +64,22 @@ void AddReplayFlags(CLI::App* cmd, ReplayFlags& f) {
   cmd->add_option("--seed", f.seed, "sensor-noise seed")->capture_default_str()->check(bounds::Seed());
   cmd->add_option("--out", f.out, "output folder")->capture_default_str();
   cmd->add_flag("--no-report", f.no_report, "skip the report page (report.html, report.md and its PNGs)");
+}
+
+// The profile the run drives, with the paper's controller when asked (replay only). The profile's own gains must
+// keep the loop stable for its whole user box (else exit 2, before anything runs); the paper's are run as they
+// are, to compare against, and the instability (if any) is a warning in the terminal and in replay.json.
+profile::RigProfile ProfileForRun(const ReplayFlags& f, replay::ReplayOptions& o) {
+  profile::RigProfile p = profile::LoadProfileOrThrow(f.profile);
+  o.controller = f.controller;
+  if (f.controller != "paper") {
+    CheckAdmittanceStable(p, f.profile);
+    return p;
+  }
+  p = replay::WithPaperController(p);
+  o.controller_note = AdmittanceInstability(p, f.profile + " (with the paper's controller)");
+  if (!o.controller_note.empty()) std::cerr << "forcebot replay: warning: " << o.controller_note << "\n";
+  return p;
 }
 
 replay::ReplayOptions Resolve(const ReplayFlags& f, bool realtime, bool dry_run) {
@@ -125,16 +144,16 @@ int RunReplayCommand(const ReplayFlags& f, bool realtime, bool dry_run = false) 
   if (realtime) {
     for (const auto& w : runtime::SetupRealtime(80)) std::cerr << "forcebot rig: warning: " << w << "\n";
   }
-  CheckProfileForRun(f.profile);  // admittance stable for the profile's whole user box, before anything runs
   // rig: live (its log is streamed in place, readable after a crash); replay: a work folder swapped in at the end.
   output::OutputDir out(f.out, realtime ? output::OutputDir::Mode::kLive : output::OutputDir::Mode::kBatch);
   replay::ReplayOptions options = Resolve(f, realtime, dry_run);
+  const profile::RigProfile profile = ProfileForRun(f, options);
   options.out_dir = out.Path();
   if (realtime) options.stop = runtime::InstallStopSignalHandlers();  // SIGINT / SIGTERM: safe stop, then outputs
   for (const auto& in : {options.trial.markers_path, options.trial.grf_path, f.profile}) out.AddInput(in);
   reports::Progress progress(realtime ? "forcebot rig" : "forcebot replay",
                              1 + (f.no_report ? 0 : report_jobs::kReplayReportSteps));
-  const replay::ReplayResult r = replay::RunReplay(options);
+  const replay::ReplayResult r = replay::RunReplay(profile, options);
   progress.Advance();
   auto written = replay::WriteReplayOutputs(r);
   std::string report_path;
@@ -163,6 +182,11 @@ void RegisterReplay(CLI::App& app, Registry& registry) {
       "replay", "Closed-loop mocap replay: the real controller at 1 kHz against the simulated rig whose virtual user "
                 "walks a trial, as fast as the machine allows (exit 3 on a safe stop or a limit violation)");
   AddReplayFlags(cmd, *flags);
+  cmd->add_option("--controller", flags->controller,
+                  "profile (the profile's gains and laws) | paper (the paper's: 8 kg / 4 N·s/m, forward Euler, pull-only "
+                  "toe-off, no push-off assist, no feed-forward)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"profile", "paper"}));
   registry.Add("replay", [flags] { return RunReplayCommand(*flags, false); });
 
   auto rig_flags = std::make_shared<ReplayFlags>();

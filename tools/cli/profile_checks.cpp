@@ -9,7 +9,7 @@
 
 namespace forcebot::cli {
 
-void CheckAdmittanceStable(const profile::RigProfile& p, const std::string& path) {
+std::string AdmittanceInstability(const profile::RigProfile& p, const std::string& path) {
   const fit::UserBox box = fit::UserBoxFromProfile(p);
   const control::ControllerParams params = control::ParamsFromProfile(p);
   for (const char axis : {'x', 'z'}) {
@@ -36,9 +36,15 @@ void CheckAdmittanceStable(const profile::RigProfile& p, const std::string& path
                     path.c_str(), key.c_str(), g.mass_kg, g.damping_Ns_per_m, s.worst_k_N_per_m, s.worst_c_Ns_per_m,
                     1.0 - s.stability_margin, box.k_min_N_per_m, box.k_max_N_per_m, box.c_min_Ns_per_m,
                     box.c_max_Ns_per_m);
-      throw InputError(buf);
+      return buf;
     }
   }
+  return "";
+}
+
+void CheckAdmittanceStable(const profile::RigProfile& p, const std::string& path) {
+  const std::string problem = AdmittanceInstability(p, path);
+  if (!problem.empty()) throw InputError(problem);
 }
 
 void CheckProfileForRun(const std::string& path) { CheckAdmittanceStable(profile::LoadProfileOrThrow(path), path); }

@@ -10,8 +10,10 @@
 
 namespace forcebot::cli {
 
-// Throws forcebot::InputError (exit 2) naming the profile file, the axis, its gains, the worst user (k, c) and
-// the pole modulus when some user in the box would make the loop unstable.
+// "" when every user in the box keeps each axis's loop stable; else what fails, naming the profile file, the
+// axis, its gains, the worst user (k, c) and the pole modulus.
+std::string AdmittanceInstability(const profile::RigProfile& p, const std::string& path);
+// Throws forcebot::InputError (exit 2) with AdmittanceInstability's message when it is not "".
 void CheckAdmittanceStable(const profile::RigProfile& p, const std::string& path);
 // Loads `path` (InputError listing its problems) and runs the checks above.
 void CheckProfileForRun(const std::string& path);
