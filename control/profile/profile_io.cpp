@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "control/common/input_error.hpp"
+#include "control/common/input_file.hpp"
 #include "control/common/write_error.hpp"
 
 namespace forcebot::profile {
@@ -747,9 +748,53 @@ std::vector<std::pair<std::string, std::string>> Flatten(RigProfile p) {
 
 }  // namespace
 
+namespace {
+
+// yaml-cpp recurses once per nesting level: a file nested deeper than this (flow brackets, e.g. 100,000 '[') is
+// refused before parsing, with the line and column where it got too deep. A rig profile nests 4 levels.
+constexpr int kMaxYamlNesting = 64;
+
+// The first place where '[' / '{' nesting (outside quotes and comments) exceeds kMaxYamlNesting, as a problem.
+bool FlowNestingTooDeep(const std::string& text, Problem& problem) {
+  int depth = 0, line = 1, column = 0;
+  char quote = 0;
+  bool comment = false;
+  for (const char ch : text) {
+    ++column;
+    if (ch == '\n') {
+      ++line;
+      column = 0;
+      comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (ch == quote) quote = 0;
+      continue;
+    }
+    if (ch == '\'' || ch == '"') quote = ch;
+    else if (ch == '#') comment = true;
+    else if (ch == '[' || ch == '{') {
+      if (++depth > kMaxYamlNesting) {
+        problem = {"", "YAML nested deeper than " + std::to_string(kMaxYamlNesting) +
+                           " levels (a rig profile nests 4): not a rig profile", line, column};
+        return true;
+      }
+    } else if ((ch == ']' || ch == '}') && depth > 0) --depth;
+  }
+  return false;
+}
+
+}  // namespace
+
 LoadResult LoadProfileFromString(const std::string& yaml_text, const std::string& name) {
   LoadResult r;
   r.path = name;
+  Problem too_deep;
+  if (FlowNestingTooDeep(yaml_text, too_deep)) {
+    r.problems.push_back(too_deep);
+    return r;
+  }
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -776,6 +821,14 @@ LoadResult LoadProfileFromString(const std::string& yaml_text, const std::string
 }
 
 LoadResult LoadProfile(const std::string& path) {
+  try {
+    CheckInputFile(path, "a rig profile (.yaml)");
+  } catch (const InputError& e) {
+    LoadResult r;
+    r.path = path;
+    r.problems.push_back({"", e.what(), 0, 0});
+    return r;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     LoadResult r;

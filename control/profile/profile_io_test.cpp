@@ -124,6 +124,24 @@ bool HasSource(const RigProfile& p, const std::string& key, bool* verified = nul
 
 // ---- the shipped profile ----
 
+TEST(HostileProfile, DeepNestingIsRefusedBeforeParsingWithItsPlace) {
+  const LoadResult r = LoadProfileFromString("control:\n  x: " + std::string(100000, '['), "deep.yaml");
+  ASSERT_EQ(r.problems.size(), 1u);
+  EXPECT_NE(r.problems[0].message.find("nested deeper than 64 levels"), std::string::npos) << r.problems[0].message;
+  EXPECT_EQ(r.problems[0].line, 2);
+  EXPECT_EQ(r.problems[0].column, 6 + 64);
+  // Brackets inside quotes and comments do not count.
+  const LoadResult q = LoadProfileFromString("a: '" + std::string(100, '[') + "' # " + std::string(100, '{') + "\n", "q.yaml");
+  for (const Problem& p : q.problems) EXPECT_EQ(p.message.find("nested deeper"), std::string::npos) << p.message;
+}
+
+TEST(HostileProfile, ADirectoryIsNamedAsADirectory) {
+  const LoadResult r = LoadProfile(FORCEBOT_SOURCE_DIR "/data/rig");
+  ASSERT_EQ(r.problems.size(), 1u);
+  EXPECT_NE(r.problems[0].message.find("is a directory, expected a rig profile"), std::string::npos)
+      << r.problems[0].message;
+}
+
 TEST(ShippedProfile, LoadsWithNoProblemsAndNoDefaults) {
   const LoadResult r = LoadProfile(kShipped);
   EXPECT_TRUE(r.ok()) << Dump(r);

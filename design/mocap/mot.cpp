@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "control/common/input_error.hpp"
+#include "control/common/input_file.hpp"
 #include "design/mocap/text.hpp"
 
 namespace forcebot::mocap {
@@ -49,6 +50,7 @@ bool IsKeyValue(std::string_view line, std::size_t eq) {
 }  // namespace
 
 MotData ReadMot(const std::string& path) {
+  CheckInputFile(path, "a force file (.mot/.sto)");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open force file (.mot/.sto)");
   MotData d;

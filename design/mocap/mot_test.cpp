@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "control/common/input_error.hpp"
 #include "design/mocap/test_files.hpp"
@@ -78,6 +79,16 @@ TEST(Mot, MissingColumnNamesFileAndColumns) {
     EXPECT_THAT(std::string(e.what()), HasSubstr("a.mot: column 'ground_force_vy' not found"));
     EXPECT_THAT(std::string(e.what()), HasSubstr("time, x"));
   }
+}
+
+TEST(Mot, ADirectoryIsNamedAsADirectory) {
+  TempDir d;
+  const std::string dir = d.Write("x.mot", "");
+  std::filesystem::remove(dir);
+  std::filesystem::create_directory(dir);
+  const std::string msg = ErrorOf(dir);
+  EXPECT_THAT(msg, HasSubstr("is a directory, expected a force file"));
+  EXPECT_THAT(msg, ::testing::Not(HasSubstr("endheader")));
 }
 
 TEST(Mot, BadValueNamesLineAndColumn) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "control/common/input_error.hpp"
+#include "control/common/input_file.hpp"
 #include "design/mocap/text.hpp"
 
 namespace forcebot::mocap {
@@ -69,6 +70,7 @@ constexpr double kMaxCoordinate_m = 1e3;
 }  // namespace
 
 TrcData ReadTrc(const std::string& path) {
+  CheckInputFile(path, "a marker file (.trc)");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open marker file (.trc)");
   TrcData d;

@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 
 #include "control/common/input_error.hpp"
@@ -40,6 +42,15 @@ std::string ErrorOf(const std::string& path) {
     return e.what();
   }
   return "no error";
+}
+
+
+TEST(Trc, ADirectoryIsNamedAsADirectory) {
+  TempDir d;
+  const std::string dir = d.Write("x.trc", "");
+  std::filesystem::remove(dir);
+  std::filesystem::create_directory(dir);
+  EXPECT_THAT(ErrorOf(dir), HasSubstr("is a directory, expected a marker file"));
 }
 
 TEST(Trc, ReadsMillimetresWithTrailingTabsAndBlankLine) {
