@@ -20,6 +20,9 @@ set(FORCEBOT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcas
 set(FORCEBOT_SANITIZE "" CACHE STRING "sanitizers for every target, e.g. address,undefined")
 if(FORCEBOT_SANITIZE)
   add_compile_options(-fsanitize=${FORCEBOT_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
+  # GCC 12 at -O1 with ASan instrumentation reports -Wmaybe-uninitialized inside libstdc++'s std::regex and
+  # std::function (86 of them, none in our code); the Release build keeps the warning on for everything.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=${FORCEBOT_SANITIZE})
 endif()
 # FORCEBOT_FUZZ (tools/fuzz, clang only): libFuzzer targets under tests/fuzz; the libraries they use are built

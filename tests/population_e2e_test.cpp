@@ -101,6 +101,29 @@ TEST_F(Population, EnvelopeIsTheWorstAndThePercentileOfTheCases) {
   }
 }
 
+// One output transaction for the whole population: the folder is complete (manifest.json says so and lists the
+// manifest and every trial as inputs), each case has its sizing.md beside its sizing.json, and population.json
+// names the cases where they now are (not the work folder they were written in).
+TEST_F(Population, OneTransactionWithEveryCaseInPlace) {
+  ASSERT_TRUE(status_ == 0 || status_ == 3) << status_;
+  const nlohmann::json m = Load(*dir_ + "/manifest.json");
+  EXPECT_EQ(m["status"], "complete");
+  bool manifest_input = false;
+  for (const auto& in : m["inputs"])
+    if (in["path"].get<std::string>().find("trials.yaml") != std::string::npos) manifest_input = true;
+  EXPECT_TRUE(manifest_input);
+  const nlohmann::json env = Load(*dir_ + "/population.json");
+  for (const auto& c : env["cases"]) {
+    const std::string d = c["dir"];
+    EXPECT_EQ(d.rfind(*dir_ + "/cases/", 0), 0u) << d;
+    EXPECT_TRUE(fs::exists(d + "/sizing.json")) << d;
+    EXPECT_TRUE(fs::exists(d + "/sizing.md")) << d;
+  }
+  for (const auto& e : fs::directory_iterator(fs::path(*dir_).parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(fs::path(*dir_).filename().string() + ".work"), std::string::npos)
+        << "work folder left behind: " << e.path();
+}
+
 // The cluster recipe, here on one host: each case an independent `size` run by GNU parallel, then the
 // envelope from their folders. Same figures and selections as the in-process run.
 TEST_F(Population, GnuParallelRunsAggregateToTheSameEnvelope) {

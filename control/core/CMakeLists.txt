@@ -20,5 +20,8 @@ forcebot_test(supervisor_threshold_test SOURCES supervisor_threshold_test.cpp LI
 forcebot_test(controller_test SOURCES controller_test.cpp LIBS forcebot_control_core)
 # Its own binary: it replaces the global operator new to count allocations.
 forcebot_test(controller_alloc_test SOURCES controller_alloc_test.cpp LIBS forcebot_control_core)
+# It replaces the global operator new / delete (counting allocations, malloc / free inside): GCC's
+# -Wmismatched-new-delete sees free() after a new-expression, which is what the replacement pairs.
+target_compile_options(controller_alloc_test PRIVATE -Wno-mismatched-new-delete)
 
 forcebot_bench(bench_control_step SOURCES bench_control_step.cpp LIBS forcebot_control_core)

@@ -112,7 +112,8 @@ PopulationPlan PlanPopulation(const std::string& manifest_path, const SizeOption
   return plan;
 }
 
-std::vector<std::string> RunPopulation(const PopulationPlan& plan, int jobs) {
+std::vector<std::string> RunPopulation(const PopulationPlan& plan, int jobs,
+                                       const std::function<void(const SizeResult&)>& after_case) {
   if (jobs < 1 || jobs > 256) throw InputError("--jobs " + std::to_string(jobs) + " must be within 1-256");
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
@@ -123,7 +124,9 @@ std::vector<std::string> RunPopulation(const PopulationPlan& plan, int jobs) {
     for (std::size_t i = next++; i < plan.cases.size() && !failed; i = next++) {
       const PopulationCase& c = plan.cases[i];
       try {
-        WriteSizingOutputs(RunSizing(c.options));
+        const SizeResult r = RunSizing(c.options);
+        WriteSizingOutputs(r);
+        if (after_case) after_case(r);
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(m);
         if (!failed.exchange(true)) {

@@ -11,6 +11,7 @@
 // stages, not on the motor; motor-side figures and the inertia ratio are those of the selection.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,8 +42,11 @@ PopulationPlan PlanPopulation(const std::string& manifest_path, const SizeOption
                               const std::vector<double>& masses, double percentile);
 
 // Sizes every case (outputs in each case's out_dir, no report pages), `jobs` cases at a time. A case
-// whose input is bad stops the run with its error, naming the case. Returns the case folders.
-std::vector<std::string> RunPopulation(const PopulationPlan& plan, int jobs);
+// whose input is bad stops the run with its error, naming the case. after_case (if set) runs on the worker
+// thread after a case's outputs are written (the CLI writes each case's sizing.md with it). Returns the case
+// folders.
+std::vector<std::string> RunPopulation(const PopulationPlan& plan, int jobs,
+                                       const std::function<void(const SizeResult&)>& after_case = {});
 
 struct CaseFigures {
   std::string name, dir, trial_file;

@@ -45,6 +45,10 @@ int RunPopulationSize(const SizeFlags& f, sizing::SizeOptions o) {
   if (!f.trial.options.markers_path.empty() || !f.trial.options.grf_path.empty())
     throw InputError("--manifest / --aggregate size many trials: --trial and --grf do not apply (name them in the manifest)");
   if (!f.manifest.empty() && !f.aggregate.empty()) throw InputError("give --manifest or --aggregate, not both");
+  // One transaction for the whole population: the lock on --out, the cases and the envelope written into the
+  // work folder, put in place (with manifest.json) only when every case and the envelope were written.
+  output::OutputDir out(f.out);
+  o.out_dir = out.Path();
   std::vector<std::string> dirs = f.aggregate;
   double p = f.percentile < 0 ? 95 : f.percentile;
   if (!f.manifest.empty()) {
@@ -52,14 +56,23 @@ int RunPopulationSize(const SizeFlags& f, sizing::SizeOptions o) {
     p = plan.percentile;
     std::cout << "forcebot size: " << plan.cases.size() << " cases (" << f.manifest << "), " << f.jobs
               << " at a time\n" << std::flush;
-    dirs = sizing::RunPopulation(plan, f.jobs);
+    dirs = sizing::RunPopulation(plan, f.jobs, [](const sizing::SizeResult& r) {
+      report_jobs::WriteSizingMarkdown(r, r.options.out_dir);  // each case's sizing.md beside its sizing.json
+    });
+    out.AddInput(f.manifest);
+    for (const sizing::PopulationCase& c : plan.cases)
+      for (const auto& in : {c.options.trial.markers_path, c.options.trial.grf_path}) out.AddInput(in);
   }
-  const sizing::Envelope env = sizing::AggregateSizings(dirs, p, sizing::LoadCatalogDir(f.catalog));
-  auto written = sizing::WriteEnvelope(env, f.out);
+  for (const auto& d : f.aggregate) out.AddInput(d);
+  for (const auto& in : {f.profile, f.catalog, f.margins_file}) out.AddInput(in);
+  sizing::Envelope env = sizing::AggregateSizings(dirs, p, sizing::LoadCatalogDir(f.catalog));
+  for (sizing::CaseFigures& c : env.cases) c.dir = out.Final(c.dir);  // the cases as named once in place
+  auto written = sizing::WriteEnvelope(env, out.Path());
   if (!f.no_report) {
-    const auto pages = report_jobs::WritePopulationReport(env, f.out);
+    const auto pages = report_jobs::WritePopulationReport(env, out.Path());
     written.insert(written.end(), pages.begin(), pages.begin() + 2);
   }
+  out.Commit();
   std::cout << "forcebot size: population envelope over " << env.cases.size() << " cases, "
             << sizing::PercentileName(p) << "\n";
   for (const sizing::AxisEnvelope* a : {&env.x, &env.z}) {
@@ -80,7 +93,8 @@ int RunPopulationSize(const SizeFlags& f, sizing::SizeOptions o) {
         std::cout << "no candidate covers it\n";
     }
   }
-  for (const auto& w : written) std::cout << "  wrote " << w << "\n";
+  for (const auto& w : written) std::cout << "  wrote " << out.Final(w) << "\n";
+  if (!f.manifest.empty()) std::cout << "  cases in " << out.FinalPath() << "/cases/\n";
   return env.x.worst_case.found && env.z.worst_case.found ? 0 : 3;
 }
 
