@@ -144,7 +144,7 @@ TEST(FitEndToEnd, AdmittanceFitVerifiedInClosedLoop) {
     const std::string dir = Temp("verify_" + name), profile_path = Temp("verify_" + name + ".yaml");
     forcebot::profile::WriteProfile(p, profile_path);
     const int replay_rc = RunCli("replay --profile " + profile_path + (paper ? " --controller paper" : "") +
-                                 " --time-scale 2.8 --no-report --out " + dir);
+                                 " --bed stretch --time-scale 2.8 --no-report --out " + dir);  // the fit's bed
     EXPECT_TRUE(replay_rc == 0 || replay_rc == 3) << name << ": replay exit " << replay_rc;
     return ReadLog(dir + "/log.csv");
   };

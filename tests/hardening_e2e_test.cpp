@@ -173,7 +173,8 @@ TEST(Cli, FlagsOutsideTheirPlausibleRangeExitTwoWithTheUnit) {
       {"can decode --log x --tare-seconds -1", "-1 s is outside 0..60 s"},
       // Checked once the trial and the profile are known, still before anything is allocated or run:
       {"replay --time-scale 2.8 --duration 1e5", "over the run budget of 4000000 cycles (4000 s at this period)"},
-      {"replay --walk-speed 0.45", "--walk-speed 0.45 m/s: the virtual user walks the trial at 1.13 m/s"},
+      {"replay --bed stretch --walk-speed 0.45", "--walk-speed 0.45 m/s: the virtual user walks the trial at 1.13 m/s"},
+      {"replay --walk-speed 0.05", "gait-scaled walker: speed 0.05 m/s: must be within 0.1 .. 1.7 m/s"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);

@@ -44,8 +44,8 @@ pid_t StartRig(const std::string& out) {
     const int devnull = ::open("/dev/null", O_WRONLY);
     dup2(devnull, 1);
     dup2(devnull, 2);
-    execl(FORCEBOT_CLI, FORCEBOT_CLI, "rig", "--backend", "sim", "--time-scale", "40", "--duration", "100",
-          "--no-report", "--out", out.c_str(), static_cast<char*>(nullptr));
+    execl(FORCEBOT_CLI, FORCEBOT_CLI, "rig", "--backend", "sim", "--bed", "stretch", "--time-scale", "40", "--duration",
+          "100", "--no-report", "--out", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   return pid;

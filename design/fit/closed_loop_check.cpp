@@ -64,6 +64,7 @@ ClosedLoopRun RunCorner(const profile::RigProfile& gains_profile, const char* ga
   replay::ReplayOptions ro;
   ro.trial = o.trial;
   ro.time_scale = o.time_scale;
+  ro.bed = "stretch";  // the bed the fit's swing references come from (the trial K times slower)
   ro.profile_path = std::string("closed-loop check: ") + gains + " gains, " + user.name + " user";
   if (!o.runs_out_dir.empty()) ro.out_dir = o.runs_out_dir + "/verify_" + gains + "_" + user.name;
   const replay::ReplayResult r = replay::RunReplay(p, ro);

@@ -149,6 +149,14 @@ void CheckCommandedSpeed(double commanded_mps, double trial_speed_mps, double ti
   }
 }
 
+void CheckBed(const std::string& bed) {
+  if (bed != "scaled" && bed != "stretch") throw InputError("--bed '" + bed + "': expected scaled or stretch");
+}
+
+double UserSpeedMps(const ReplayOptions& o, double trial_speed_mps) {
+  return o.bed == "scaled" && o.speed_mps > 0 ? o.speed_mps : trial_speed_mps / o.time_scale;
+}
+
 namespace {
 
 // The controller's parameters for this run: the profile's, with the options' speed mode, fixed speed and terrain.
@@ -159,7 +167,7 @@ control::ControllerParams ParamsForRun(const profile::RigProfile& profile, const
   else if (mode == "fixed") params.speed.mode = control::SpeedMode::kFixed;
   else throw InputError("--speed-mode: '" + mode + "' (expected fixed or dynamic)");
   params.speed.fixed_speed_mps = o.speed_mps > 0 ? o.speed_mps : trial.walking_speed_mps / o.time_scale;
-  CheckCommandedSpeed(o.speed_mps, trial.walking_speed_mps, o.time_scale);
+  if (o.bed == "stretch") CheckCommandedSpeed(o.speed_mps, trial.walking_speed_mps, o.time_scale);
   if (params.speed.fixed_speed_mps > params.speed.max_speed_mps + 1e-9 &&
       (params.speed.mode == control::SpeedMode::kFixed || o.speed_mps > 0))  // the cap holds for --walk-speed too
     throw InputError("walking speed " + std::to_string(params.speed.fixed_speed_mps) + " m/s is above the cap " +
@@ -273,6 +281,7 @@ ReplayMetrics Measure(const ReplayResult& r, const sim::SimTruth& truth) {
 ReplayResult RunReplay(const profile::RigProfile& profile, const ReplayOptions& o) {
   if (!(o.time_scale > 0) || !std::isfinite(o.time_scale)) throw InputError("--time-scale: must be a positive number");
   if (o.duration_s < 0 || !std::isfinite(o.duration_s)) throw InputError("--duration: must be >= 0 s");
+  CheckBed(o.bed);
   ReplayResult r;
   r.options = o;
   r.profile = profile;
@@ -280,14 +289,23 @@ ReplayResult RunReplay(const profile::RigProfile& profile, const ReplayOptions& 
   r.trial_name = std::filesystem::path(trial.markers_file).filename().string();
   r.trial = {trial.markers_file, trial.grf_file, trial.walking_speed_mps, trial.subject_mass_kg};
   if (o.cycles < 1 || o.cycles > 100) throw InputError("--cycles: must be within 1..100");
-  r.options.cycles = o.cycles > 1 ? o.cycles : CyclesToFill(trial, o.duration_s / o.time_scale);
-  const sim::UserMotion motion = MotionForReplay(trial, r.options.cycles, &r.gait_cycles_note);
+  const bool scaled = o.bed == "scaled";
+  const double user_mps = UserSpeedMps(o, trial.walking_speed_mps);
+  // Trial seconds per loop second: 1 / K stretched, the gait's time rate T / T' scaled.
+  const double trial_per_loop =
+      scaled ? sim::PlanGaitScaling(sim::UserMotionFromTrial(trial), user_mps).time_rate : 1.0 / o.time_scale;
+  r.options.cycles = o.cycles > 1 ? o.cycles : CyclesToFill(trial, o.duration_s * trial_per_loop);
+  sim::UserMotion motion = MotionForReplay(trial, r.options.cycles, &r.gait_cycles_note);
+  if (scaled) {
+    r.gait_scaling = sim::PlanGaitScaling(motion, user_mps);
+    motion = sim::ScaleGait(motion, r.gait_scaling);
+  }
   r.speed_mode = o.speed_mode.empty() ? r.profile.walking.speed_mode : o.speed_mode;
   const control::ControllerParams params = ParamsForRun(r.profile, o, trial, r.speed_mode);
   r.speed_cmd_mps = params.speed.fixed_speed_mps;
 
   sim::SimOptions so;
-  so.time_scale = o.time_scale;
+  so.time_scale = scaled ? 1.0 : o.time_scale;
   so.seed = o.seed;
   sim::SimRig rig(r.profile, motion, so);
   std::unique_ptr<sim::CanRehearsal> can_sim;
@@ -332,6 +350,32 @@ nlohmann::json TerrainJson(const TerrainSpec& t) {
   return {{"kind", t.kind}, {"slope_deg", t.slope_deg}, {"source", t.source}, {"step_heights_m", t.step_heights_m}};
 }
 
+nlohmann::json GaitAtSpeedJson(const sim::GaitAtSpeed& g) {
+  return {{"speed_mps", g.speed_mps}, {"stride_m", g.stride_m}, {"step_m", g.step_m},
+          {"cadence_steps_per_min", g.cadence_steps_per_min}, {"cycle_s", g.cycle_s}};
+}
+
+// Which walker the run used: the stretch (time scale) or the gait-scaled one with its plan.
+nlohmann::json BedJson(const ReplayResult& r) {
+  if (r.options.bed != "scaled")
+    return {{"kind", "stretch"}, {"time_scale", r.options.time_scale},
+            {"note", "the trial slowed K times in time: stride and GRF magnitudes kept"}};
+  const sim::GaitScaling& g = r.gait_scaling;
+  return {{"kind", "scaled"},
+          {"summary", sim::GaitScalingSummary(g)},
+          {"law", "constant walk ratio (Sekiya & Nagasaki 1998); reshaping and GRF scaling after Hof 1996 "
+                  "(design/sim/gait_scaling.hpp)"},
+          {"walk_ratio_m_per_step_per_min", g.walk_ratio_m_per_step_per_min},
+          {"trial", GaitAtSpeedJson(g.source)},
+          {"walker", GaitAtSpeedJson(g.target)},
+          {"time_rate", g.time_rate},
+          {"length_scale", g.length_scale},
+          {"force_x_scale", g.force_x_scale},
+          {"force_z_dynamic_scale", g.force_z_dynamic_scale},
+          {"swing_trial_s", g.swing_source_s},
+          {"swing_walker_s", g.swing_target_s}};
+}
+
 nlohmann::json AdmittanceJson(const profile::Admittance& a) {
   return {{"mass_kg", a.mass_kg}, {"damping_Ns_per_m", a.damping_Ns_per_m}, {"discretisation", a.discretisation}};
 }
@@ -349,6 +393,7 @@ nlohmann::json ReplayJson(const ReplayResult& r) {
   m["user_model"] = nlohmann::json::parse(sim::UserModelJson(r.user_model));
   m["trial"] = TrialJson(r.trial);
   m["time_scale"] = r.options.time_scale;
+  m["bed"] = BedJson(r);
   m["gait_cycles"] = r.options.cycles;
   if (!r.gait_cycles_note.empty()) m["gait_cycles_note"] = r.gait_cycles_note;
   m["speed_mode"] = r.speed_mode;
@@ -372,6 +417,7 @@ nlohmann::json LogSidecarJson(const ReplayResult& r) {
           {"user_model", nlohmann::json::parse(sim::UserModelJson(r.user_model))},
           {"trial", TrialJson(r.trial)},
           {"time_scale", r.options.time_scale},
+          {"bed", BedJson(r)},
           {"terrain", TerrainJson(r.options.terrain)},
           {"speed_mode", r.speed_mode},
           {"dropped_rows", r.dropped_rows},

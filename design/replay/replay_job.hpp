@@ -19,6 +19,7 @@
 #include "control/runtime/rig_log.hpp"
 #include "design/mocap/trial.hpp"
 #include "design/replay/replay_metrics.hpp"
+#include "design/sim/gait_scaling.hpp"
 #include "design/sim/user_motion.hpp"
 #include "design/sim/virtual_user.hpp"
 
@@ -41,7 +42,11 @@ struct ReplayOptions {
   TerrainSpec terrain;
   std::string speed_mode;             // "" (the profile's), "fixed", "dynamic"
   double speed_mps = 0;               // fixed mode: 0 -> the trial's speed / time scale
-  double time_scale = 1.0;            // K: the trial runs K times slower
+  double time_scale = 1.0;            // K: the trial runs K times slower (stretch), or walks at its speed / K (scaled)
+  // The virtual user's walk at the run's speed (the speed given, else the trial's / K): "scaled" (the trial
+  // reshaped to the stride, cadence and forces of a walker at that speed, design/sim/gait_scaling.hpp) or
+  // "stretch" (the trial K times slower in time: stride and GRF kept).
+  std::string bed = "scaled";
   int cycles = 1;                     // > 1: the trial's first whole gait cycle (right heel strike to the next),
                                       // walked this many times end to end (steady walking, as in the paper)
   double duration_s = 0;              // 0: the trial's length x K
@@ -75,6 +80,11 @@ struct ReplayTrial {
 constexpr double kSpeedToleranceFraction = 0.10, kSpeedToleranceMinMps = 0.03;
 void CheckCommandedSpeed(double commanded_mps, double trial_speed_mps, double time_scale);
 
+// The bed's name checked ("scaled" or "stretch"; else InputError naming --bed), and the speed the virtual user walks
+// at: the commanded speed for the scaled bed (the trial's / K when none is given), the trial's / K for the stretch.
+void CheckBed(const std::string& bed);
+double UserSpeedMps(const ReplayOptions& options, double trial_speed_mps);
+
 struct ReplayResult {
   ReplayOptions options;
   profile::RigProfile profile;
@@ -88,6 +98,7 @@ struct ReplayResult {
   double speed_cmd_mps = 0;           // the fixed walking speed commanded
   std::string gait_cycles_note;       // cycles > 1: the repeated cycle and its end-to-start mismatch
   sim::UserModel user_model;          // the virtual user as simulated (echoed into replay.json and log.json)
+  sim::GaitScaling gait_scaling;      // bed "scaled": the reshaping (echoed as `bed` into replay.json and log.json)
   // The measured run's first stop (none in a good run): its typed cause and a device fault's named cause.
   control::StopCause stop_cause = control::StopCause::kNone;
   std::string fault_cause;

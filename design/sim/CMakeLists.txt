@@ -1,6 +1,6 @@
 # design/sim: the simulated rig backend (Simbody gantry plant, servo drives, force sensors, virtual user
 # replaying a trial) behind control/runtime's RigBackend seam; its tests and benchmark.
-add_library(forcebot_sim drive.cpp force_sensor.cpp user_motion.cpp virtual_user.cpp sim_rig.cpp)
+add_library(forcebot_sim drive.cpp force_sensor.cpp user_motion.cpp gait_scaling.cpp virtual_user.cpp sim_rig.cpp)
 forcebot_target(forcebot_sim)
 target_link_libraries(forcebot_sim PUBLIC forcebot_common forcebot_gantry PRIVATE nlohmann_json::nlohmann_json)
 # The CAN rehearsal (`rig --backend can-sim`): the simulated rig behind control/can's simulated devices, run by the
@@ -17,5 +17,6 @@ forcebot_test(sim_rig_alloc_test SOURCES sim_rig_alloc_test.cpp test_fixtures.cp
 # The shipped trial through the ingest (design/mocap), once that library exists.
 if(TARGET forcebot_mocap)
   forcebot_test(sim_trial_test SOURCES sim_trial_test.cpp test_fixtures.cpp LIBS forcebot_sim forcebot_mocap)
+  forcebot_test(gait_scaling_test SOURCES gait_scaling_test.cpp test_fixtures.cpp LIBS forcebot_sim forcebot_mocap)
 endif()
 forcebot_bench(bench_sim_rig SOURCES sim_rig_bench.cpp test_fixtures.cpp LIBS forcebot_sim)

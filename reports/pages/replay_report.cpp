@@ -528,7 +528,9 @@ RunReport Build(const rj::ReplayResult& r, const ReportOptions& o) {
   const rj::ReplayMetrics& m = r.metrics;
   const bool realtime = r.options.realtime;
   RunReport out(std::string(realtime ? "Real-time sim rig run: " : "Closed-loop replay: ") + r.trial_name + ", " +
-                r.options.terrain.kind + " terrain, time scale " + V(r.options.time_scale));
+                r.options.terrain.kind + " terrain, " +
+                (r.options.bed == "scaled" ? sim::GaitScalingSummary(r.gait_scaling)
+                                           : "stretched bed, time scale " + V(r.options.time_scale)));
   rp::Report& rep = out.page;
   const auto rows = ReplayMetricRows(r);
   std::size_t bad = 0;

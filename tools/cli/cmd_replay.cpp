@@ -33,6 +33,7 @@ struct ReplayFlags {
   std::string speed_mode;
   double walk_speed_mps = 0;
   double time_scale = 1.0;
+  std::string bed = "scaled";
   int cycles = 1;
   double duration_s = 0;
   std::uint64_t seed = 1;
@@ -56,6 +57,11 @@ void AddReplayFlags(CLI::App* cmd, ReplayFlags& f) {
   cmd->add_option("--time-scale", f.time_scale, "slow the trial down K times (2.8: subject01 at 0.4 m/s)")
       ->capture_default_str()
       ->check(bounds::TimeScale());
+  cmd->add_option("--bed", f.bed,
+                  "scaled (the trial reshaped to a walker at the run's speed: walk-ratio stride and cadence, GRF "
+                  "scaled; design/sim/gait_scaling.hpp) | stretch (the trial --time-scale times slower in time)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"scaled", "stretch"}));
   cmd->add_option("--cycles", f.cycles, "walk the trial's first whole gait cycle this many times (steady walking)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
@@ -90,6 +96,7 @@ replay::ReplayOptions Resolve(const ReplayFlags& f, bool realtime, bool dry_run)
   o.speed_mode = f.speed_mode;
   o.speed_mps = f.walk_speed_mps;
   o.time_scale = f.time_scale;
+  o.bed = f.bed;
   o.cycles = f.cycles;
   o.duration_s = f.duration_s;
   o.seed = f.seed;
@@ -123,14 +130,14 @@ void PrintReplay(const replay::ReplayResult& r, const char* command) {
   const replay::ReplayMetrics& m = r.metrics;
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "forcebot %s: %s, time scale %g, terrain %s, %s speed\n"
+                "forcebot %s: %s, bed %s, time scale %g, terrain %s, %s speed\n"
                 "  cycles %llu, realtime factor %.1f, overruns %llu\n"
                 "  phase agreement %.4f, heel-strike latency median %.0f ms\n"
                 "  swing force p95 x %.1f N, z %.1f N; peak x %.1f N, z %.1f N\n"
                 "  swing tracking error p95 %.3f m/s, transitions peak %.3f m/s\n"
                 "  walking speed true %.3f, estimated %.3f m/s; travel x %.3f m (true %.3f), z %.3f m\n"
                 "  limit violations %zu, safe stops %zu (%s)\n",
-                command, r.trial_name.c_str(), r.options.time_scale, r.options.terrain.kind.c_str(),
+                command, r.trial_name.c_str(), r.options.bed.c_str(), r.options.time_scale, r.options.terrain.kind.c_str(),
                 r.speed_mode.c_str(), static_cast<unsigned long long>(r.loop.cycles), r.loop.realtime_factor,
                 static_cast<unsigned long long>(r.loop.overruns), m.phase_agreement, m.heel_strike_latency_ms_median,
                 m.swing_force_p95_N.x, m.swing_force_p95_N.z, m.swing_force_peak_N.x, m.swing_force_peak_N.z,
@@ -138,6 +145,7 @@ void PrintReplay(const replay::ReplayResult& r, const char* command) {
                 m.walk_speed_est_mps, m.travel_x_m, m.travel_true_x_m, m.travel_z_m, m.limit_violations, m.safe_stops,
                 control::FaultName(m.first_fault));
   std::cout << buf;
+  if (r.options.bed == "scaled") std::cout << "  walker " << sim::GaitScalingSummary(r.gait_scaling) << "\n";
 }
 
 int RunReplayCommand(const ReplayFlags& f, bool realtime, bool dry_run = false) {
