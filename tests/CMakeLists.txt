@@ -21,3 +21,9 @@ forcebot_test(population_e2e_test SOURCES population_e2e_test.cpp LIBS nlohmann_
 target_compile_definitions(population_e2e_test PRIVATE FORCEBOT_CLI="$<TARGET_FILE:forcebot>")
 add_dependencies(population_e2e_test forcebot)
 forcebot_test(can_rehearsal_e2e_test SOURCES can_rehearsal_e2e_test.cpp LIBS forcebot_replay nlohmann_json::nlohmann_json)
+# The bed against the paper's section-6 figures (issue 12): the walker's effort, the paper's configuration on it,
+# `forcebot validate`'s table.
+forcebot_test(paper_validation_e2e_test SOURCES paper_validation_e2e_test.cpp LIBS forcebot_replay forcebot_profile
+              nlohmann_json::nlohmann_json)
+target_compile_definitions(paper_validation_e2e_test PRIVATE FORCEBOT_CLI="$<TARGET_FILE:forcebot>")
+add_dependencies(paper_validation_e2e_test forcebot)
