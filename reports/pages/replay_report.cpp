@@ -10,6 +10,7 @@
 
 #include "control/common/input_error.hpp"
 #include "control/core/supervisor.hpp"
+#include "design/replay/paper_validation.hpp"
 #include "design/sim/virtual_user.hpp"
 
 namespace forcebot::report_jobs {
@@ -568,6 +569,28 @@ RunReport Build(const rj::ReplayResult& r, const ReportOptions& o) {
              "Swing forces: |f| measured by the sensor while the user is truly in swing. Tracking: |v_cmd − v| (2-D) in "
              "the controller's swing. Velocity delay: the lag maximising the cross-correlation of the commanded and "
              "measured velocity over the swings, outside the transition windows.");
+
+  {
+    // The paper's section-6 figures beside this run's, measured as `forcebot validate` measures them.
+    // Judged only where the paper's figures apply: its configuration on flat ground at 0.4 m/s (the shipped one
+    // is meant to land below the band).
+    const rj::PaperComparable c = rj::ComparableFromReplay(r);
+    const bool judge = r.options.controller == "paper" && r.options.terrain.kind == "flat" &&
+                       std::abs(r.speed_cmd_mps - 0.4) < 0.01;
+    std::vector<std::vector<rp::Cell>> paper;
+    for (std::size_t i = 0; i < rj::kNumPaperFigures; ++i) {
+      const rj::PaperFigure& f = rj::kPaperFigures[i];
+      const double v = rj::FigureValue(c, i);
+      paper.push_back({f.key, f.paper, V(f.lo, 3) + " .. " + V(f.hi, 3) + " " + f.unit,
+                       std::isnan(v)  ? rp::Cell("n/a")
+                       : judge        ? Judged(WithUnit(v, f.unit, 3), v >= f.lo && v <= f.hi)
+                                      : rp::Cell(WithUnit(v, f.unit, 3))});
+    }
+    rep.Table("The paper's figures (section 6, flat ground at 0.4 m/s) beside this run",
+              {"figure", "paper", "tolerance", "this run"}, paper,
+              "Tolerances and why: design/replay/paper_validation.hpp; `forcebot validate` runs every trial with the "
+              "paper's configuration and the shipped one. Bed: " + r.options.bed + ".");
+  }
 
   rep.Section("1. Velocity tracking");
   rep.Paragraph("The paper's first measurement, right foot. Target: the velocity the controller commands (the "
