@@ -154,4 +154,18 @@ TEST(PaperValidation, ValidateWritesTheTableAndTheShippedConfigurationCutsTheSwi
   EXPECT_EQ(judged, 3);
 }
 
+// `fit admittance --bed scaled`: the reference is the gait-scaled walker's and the check replays walk it; the fitted
+// gains pass their own closed-loop check there.
+TEST(PaperValidation, AdmittanceRefitOnTheScaledBed) {
+  const fs::path out = fs::path(testing::TempDir()) / "forcebot_fit_scaled";
+  fs::remove_all(out);
+  const std::string cmd = std::string(FORCEBOT_CLI) + " fit admittance --profile " + kRoot +
+                          "/data/rig/forcebot.yaml --bed scaled --no-report --out " + out.string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const nlohmann::json fit = nlohmann::json::parse(std::ifstream(out / "fit.json"));
+  EXPECT_EQ(fit["closed_loop_check"]["bed"], "scaled");
+  EXPECT_TRUE(fit["closed_loop_check"]["fitted_gains_ok"].get<bool>());
+  EXPECT_NE(fit.dump().find("(right foot, gait-scaled to "), std::string::npos);  // the reference
+}
+
 }  // namespace

@@ -16,7 +16,8 @@ namespace forcebot::fit {
 struct AdmittanceJobOptions {
   std::string profile_path;            // the rig profile (its velocity_loop: the identified plant)
   mocap::TrialOptions trial;           // the swing reference and the closed-loop walk
-  double time_scale = 2.8;             // K: both are the trial K times slower
+  double time_scale = 2.8;             // K: both are the trial K times slower (stretch), or at its speed / K (scaled)
+  std::string bed = "stretch";         // stretch | scaled (design/sim/gait_scaling.hpp), for both
   bool verify = true;                  // the closed-loop check
   ClosedLoopCheckOptions check;        // its thresholds (trial, time_scale and runs_out_dir are set from the above)
   std::string out_dir = "out/fit";

@@ -64,7 +64,7 @@ ClosedLoopRun RunCorner(const profile::RigProfile& gains_profile, const char* ga
   replay::ReplayOptions ro;
   ro.trial = o.trial;
   ro.time_scale = o.time_scale;
-  ro.bed = "stretch";  // the bed the fit's swing references come from (the trial K times slower)
+  ro.bed = o.bed;  // the bed the fit's swing references come from
   ro.profile_path = std::string("closed-loop check: ") + gains + " gains, " + user.name + " user";
   if (!o.runs_out_dir.empty()) ro.out_dir = o.runs_out_dir + "/verify_" + gains + "_" + user.name;
   const replay::ReplayResult r = replay::RunReplay(p, ro);
@@ -98,6 +98,7 @@ ClosedLoopCheck CheckClosedLoop(const profile::RigProfile& fitted, const ClosedL
                                 {"nominal", u.leg_stiffness_N_per_m, u.leg_damping_Ns_per_m}};
   ClosedLoopCheck check;
   check.time_scale = o.time_scale;
+  check.bed = o.bed;
   check.trial = o.trial.markers_path;
   check.oscillation_rms_max_N = o.oscillation_rms_max_N;
   check.fitted_gains_ok = true;
@@ -128,6 +129,7 @@ nlohmann::json ClosedLoopCheckJson(const ClosedLoopCheck& check) {
                     {"sustained_oscillation", r.sustained_oscillation}});
   }
   return {{"time_scale", check.time_scale},
+          {"bed", check.bed},
           {"trial", check.trial},
           {"oscillation_rms_max_N", check.oscillation_rms_max_N},
           {"runs", runs},

@@ -28,6 +28,7 @@ namespace forcebot::fit {
 struct ClosedLoopCheckOptions {
   mocap::TrialOptions trial;           // the walk replayed (default in the CLI: the shipped subject01)
   double time_scale = 2.8;             // K: the trial K times slower (2.8: subject01 at the paper's 0.4 m/s)
+  std::string bed = "stretch";         // replay --bed: stretch (the trial K times slower) | scaled (gait-scaled)
   double fast_force_window_s = 0.1;    // the centred moving average hf is taken against
   double oscillation_rms_max_N = 10.0; // RMS of hf above this: sustained oscillation (see above)
   GainSet paper{8.0, 4.0};             // the gains compared against (the paper's m_v, c_v; no transition gains)
@@ -47,6 +48,7 @@ struct ClosedLoopRun {
 
 struct ClosedLoopCheck {
   double time_scale = 0;
+  std::string bed;
   std::string trial;                   // the markers file
   double oscillation_rms_max_N = 0;
   std::vector<ClosedLoopRun> runs;     // per user corner: fitted, then paper

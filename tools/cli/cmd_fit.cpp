@@ -28,6 +28,7 @@ struct FitFlags {
   std::string out = "out/fit";
   TrialFlags trial;
   double time_scale = 2.8;
+  std::string bed = "stretch";
   bool verify = true;
   double oscillation_rms_max_N = fit::ClosedLoopCheckOptions{}.oscillation_rms_max_N;
   bool report = true;
@@ -88,6 +89,7 @@ int RunFitAdmittance(const FitFlags& f) {
   o.profile_path = f.profile;
   o.trial = ResolveTrialFlags(f.trial);
   o.time_scale = f.time_scale;
+  o.bed = f.bed;
   o.verify = f.verify;
   o.check.oscillation_rms_max_N = f.oscillation_rms_max_N;
   o.out_dir = f.out;
@@ -131,6 +133,10 @@ void RegisterFit(CLI::App& app, Registry& registry) {
   adm->add_option("--time-scale", flags->time_scale, "slow the trial K times (2.8: subject01 at 0.4 m/s)")
       ->capture_default_str()
       ->check(bounds::TimeScale());
+  adm->add_option("--bed", flags->bed, "stretch | scaled: the walk the reference and the check replays come from "
+                                       "(as replay --bed)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"stretch", "scaled"}));
   adm->add_flag("!--no-verify", flags->verify, "skip the closed-loop replays");
   adm->add_option("--oscillation-rms-max", flags->oscillation_rms_max_N,
                   "closed-loop check: swing force RMS above its 100 ms moving average that counts as sustained "
