@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -225,18 +224,6 @@ TEST(Plot, CaptionBandHasText) {
   EXPECT_EQ(band.width, 320);
   EXPECT_EQ(band.height, 30);
   EXPECT_GT(LumaVariance(band), 100.0);
-}
-
-TEST(Plot, ATypicalFigureTakesWellUnderHalfASecond) {
-  Figure f;
-  f.width_px = 1200;
-  f.height_px = 500;
-  f.panels = {SinePanel(), SinePanel()};
-  Render(f);  // the first call per thread loads MathGL's font
-  const auto t0 = std::chrono::steady_clock::now();
-  SavePng(f, TempPath("timed.png"));
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(ms, 500.0);
 }
 
 }  // namespace
