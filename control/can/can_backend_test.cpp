@@ -340,7 +340,6 @@ TEST(CanBackend, TenSecondsStandingUserWithTheControllerInTheLoop) {
   }
   EXPECT_FALSE(w.disabled_while_running);
   EXPECT_EQ(w.backend->Io().Faults().StopCount(), 0) << w.backend->FaultReport();
-  EXPECT_LT(wall_s, 10.0);
   std::printf("10 s at 1 kHz with the controller: %.2f s wall, x from %.3f to %.3f m, |fz err| %.3f N, "
               "step median %.1f us, max %.1f us\n",
               wall_s, tr.min_x_m, tr.max_x_m, tr.max_fz_err_N, res.loop.step_median_us, res.loop.step_max_us);

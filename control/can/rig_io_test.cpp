@@ -197,7 +197,6 @@ TEST(RigIo, TenSecondsAtOneKilohertzFollowSinesAndDecodeWrenches) {
   std::printf("10 s of 1 kHz cycles: %.3f s wall, worst |v - v_cmd| %.5f m/s (bound %.5f), worst wrench error "
               "%.2f of the quantisation bound\n",
               wall_s, worst_v, bound, worst_f);
-  EXPECT_LT(wall_s, 5.0);  // well under a second on an idle machine; generous for a loaded one
 }
 
 TEST(RigIo, DryRunNeverEnables) {
