@@ -133,6 +133,8 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
   sup.estop_heartbeat_t_s = in.estop_heartbeat_t_s;
   sup.estop_pressed = in.estop_pressed;
   sup.io_fault = in.io_fault;
+  sup.vr_heartbeat_t_s = in.vr_heartbeat_t_s;
+  sup.vr_stop = in.vr_stop_request;
   sup.activate_request = in.activate_request;
   sup.reset_request = in.reset_request;
   for (int i = 0; i < kNumFeet; ++i) {
@@ -299,6 +301,7 @@ ControllerParams ParamsFromProfile(const profile::RigProfile& prof) {
   sp.sensor_timeout_s = safety.sensor_timeout_s;
   sp.sensor_max_force_N = safety.sensor_max_force_N;
   sp.command_timeout_s = safety.command_timeout_s;
+  sp.vr_heartbeat_timeout_s = safety.vr_heartbeat_timeout_s;
   for (int foot = 0; foot < kNumFeet; ++foot) {
     sp.axis[static_cast<std::size_t>(AxisIndex(foot, kAxisX))] = lx;
     sp.axis[static_cast<std::size_t>(AxisIndex(foot, kAxisZ))] = lz;

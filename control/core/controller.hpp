@@ -56,6 +56,9 @@ struct ControllerInput {
   bool reset_request = false;
   // Optional (VR): height above terrain.ground_z_m of the next step landed; NaN: from the terrain table.
   double next_step_height_m = std::numeric_limits<double>::quiet_NaN();
+  // Optional (VR): the loop time of the VR side's last heartbeat (NaN: no VR side) and its stop request.
+  double vr_heartbeat_t_s = std::numeric_limits<double>::quiet_NaN();
+  bool vr_stop_request = false;
 };
 
 struct FootOutput {

@@ -23,6 +23,8 @@ const char* FaultName(FaultCode code) noexcept {
     case FaultCode::kCommandInvalid: return "command_invalid";
     case FaultCode::kBadTime: return "bad_time";
     case FaultCode::kIoFault: return "io_fault";
+    case FaultCode::kVrLinkLost: return "vr_link_lost";
+    case FaultCode::kVrStop: return "vr_stop";
   }
   return "unknown";
 }
@@ -73,6 +75,10 @@ FaultMask CheckFaults(const SupervisorParams& p, const SupervisorState& s, const
   // Lost when age > missed * period; written so that a NaN heartbeat time (none yet) is lost too.
   if (time_ok && !(t - in.estop_heartbeat_t_s <= p.estop_missed_periods * p.estop_heartbeat_period_s)) {
     m |= FaultBit(FaultCode::kEstopHeartbeatLost);
+  }
+  if (in.vr_stop) m |= FaultBit(FaultCode::kVrStop);
+  if (time_ok && std::isfinite(in.vr_heartbeat_t_s) && t - in.vr_heartbeat_t_s > p.vr_heartbeat_timeout_s) {
+    m |= FaultBit(FaultCode::kVrLinkLost);
   }
   for (const SupervisorSensorInput& sen : in.sensor) {
     if (!std::isfinite(sen.force_x_N) || !std::isfinite(sen.force_z_N)) {

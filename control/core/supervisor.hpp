@@ -23,6 +23,8 @@
 //   a requested command NaN / inf                          -> kCommandInvalid
 //   time not finite or going backward                      -> kBadTime
 //   the backend reports an I/O fault (bus off, node lost)   -> kIoFault
+//   a VR heartbeat seen, then none for vr_heartbeat_timeout_s -> kVrLinkLost   (NaN heartbeat time: no VR side)
+//   the VR side asks for a stop                            -> kVrStop
 // A fault starts a SAFE STOP: every axis ramps its command to rest at stop_decel_mps2, then holds (velocity 0,
 // drive enabled: Z never drops, the supervisor never asks for a disable). Faults are latched; the first one is
 // kept as the reason; reset succeeds only in kHeld and only when no cause is present any more; it leads to
@@ -31,6 +33,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "control/core/types.hpp"
 
@@ -52,8 +55,10 @@ enum class FaultCode : std::uint8_t {
   kCommandInvalid = 12,
   kBadTime = 13,
   kIoFault = 14,
+  kVrLinkLost = 15,
+  kVrStop = 16,
 };
-constexpr int kNumFaultCodes = 15;
+constexpr int kNumFaultCodes = 17;
 
 // "none", "estop_pressed", ... (for logs); "unknown" for a value outside the enum.
 const char* FaultName(FaultCode code) noexcept;
@@ -97,6 +102,7 @@ struct SupervisorParams {
   double sensor_timeout_s = 0.005;
   double sensor_max_force_N = 2000.0;
   double command_timeout_s = 0.01;
+  double vr_heartbeat_timeout_s = 0.3; // VR link lost after this long without a heartbeat (once one was seen)
   double hard_limit_tolerance_m = 0.005;
   double rest_speed_mps = 0.02;        // stopping -> held: commands 0 and every |v| below this ...
   double settle_timeout_s = 0.5;       // ... or commands 0 for this long
@@ -125,6 +131,8 @@ struct SupervisorInput {
   double estop_heartbeat_t_s = 0.0;  // time of the last heartbeat (NaN: none yet)
   bool estop_pressed = false;
   bool io_fault = false;             // the hardware backend lost the bus or a node
+  double vr_heartbeat_t_s = std::numeric_limits<double>::quiet_NaN();  // last VR heartbeat (NaN: no VR side)
+  bool vr_stop = false;              // the VR side asked for a safe stop
   bool activate_request = false;
   bool reset_request = false;
 };

@@ -225,6 +225,9 @@ TEST(Supervisor, EveryRuleTrips) {
   ExpectTrip("time backwards", FaultCode::kBadTime, [](SupervisorInput& in) { in.t_s -= 0.002; });
   ExpectTrip("time NaN", FaultCode::kBadTime, [](SupervisorInput& in) { in.t_s = kNaN; });
   ExpectTrip("backend I/O fault", FaultCode::kIoFault, [](SupervisorInput& in) { in.io_fault = true; });
+  ExpectTrip("VR heartbeat lost", FaultCode::kVrLinkLost,
+             [](SupervisorInput& in) { in.vr_heartbeat_t_s = in.t_s - 0.3 - 1e-6; });
+  ExpectTrip("VR stop", FaultCode::kVrStop, [](SupervisorInput& in) { in.vr_stop = true; });
   // Command timeout: the step before the fault was 11 ms earlier.
   {
     Bench b;
@@ -247,6 +250,7 @@ TEST(Supervisor, ThresholdsAreNotTrippedJustInsideThem) {
       in.sensor[1].force_z_N = -1999.9;
       in.axis[0].v_mps = 1.09;  // inside the 0.1 m/s overshoot margin
       in.axis[1].x_m = 0.5 + 0.0049;
+      in.vr_heartbeat_t_s = in.t_s - 0.3 + 1e-9;  // a VR side at its timeout is not lost; NaN (none) never is
     });
   }
   b.t += 0.01 - kT - 1e-9;  // a 10 ms gap is not a timeout

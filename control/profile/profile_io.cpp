@@ -260,6 +260,7 @@ void VisitProfile(V& v, RigProfile& p) {
     v.Num("sensor_timeout_s", s.sensor_timeout_s, Positive(), Need::kOptional);
     v.Num("sensor_max_force_N", s.sensor_max_force_N, Positive(), Need::kOptional);
     v.Num("command_timeout_s", s.command_timeout_s, Positive(), Need::kOptional);
+    v.Num("vr_heartbeat_timeout_s", s.vr_heartbeat_timeout_s, Positive(), Need::kOptional);
   });
   v.Section("sensor", Need::kOptional, "force sensor + rubber layer, for the simulated rig", [&] {
     SensorModel& s = p.sensor;

@@ -119,6 +119,7 @@ struct Safety {
   double sensor_timeout_s = 0.005;
   double sensor_max_force_N = 2000.0;   // beyond this a reading is out of range
   double command_timeout_s = 0.01;
+  double vr_heartbeat_timeout_s = 0.3;  // VR link (forcebot-vr/1): lost after this long without a heartbeat
 };
 
 // Force sensor with the rubber layer between it and the platform (for the simulated rig).

@@ -70,7 +70,20 @@ RigLogRow MakeLogRow(const RigReadings& r, const control::ControllerOutput& out)
 
 RigController::RigController(const control::ControllerParams& params, double t0_s)
     : params_(params), state_(control::MakeState(params, t0_s)),
-      next_step_height_m_(std::numeric_limits<double>::quiet_NaN()) {}
+      next_step_height_m_(std::numeric_limits<double>::quiet_NaN()), base_terrain_(params.terrain) {}
+
+// A VR slope s from now on, continuous with the ground where it starts: the slope terrain's origin moves to the
+// travel so far, z_g = z_0 + s (x - x_c) at this instant (GroundZ's slope law with x_c' = x_c + t_x, z_0' = z_0 + t_z).
+void RigController::ApplySlope(double slope_deg) noexcept {
+  params_.terrain = base_terrain_;
+  if (slope_deg == 0.0) {
+    control::UseFlatTerrain(params_);
+    return;
+  }
+  control::UseSlopeTerrain(params_, slope_deg);
+  params_.terrain.x_center_m = base_terrain_.x_center_m - state_.travel.d_x_m;
+  params_.terrain.ground_z_m = base_terrain_.ground_z_m - state_.travel.d_z_m;
+}
 
 bool RigController::Cycle(double t_s, const RigReadings& readings, RigCommands& commands) noexcept {
   ToControllerInput(readings, in_);
@@ -78,7 +91,13 @@ bool RigController::Cycle(double t_s, const RigReadings& readings, RigCommands& 
   in_.activate_request = activate_.exchange(false, std::memory_order_relaxed);
   in_.reset_request = reset_.exchange(false, std::memory_order_relaxed);
   in_.next_step_height_m = next_step_height_m_.load(std::memory_order_relaxed);
+  if (hook_) {
+    CycleRequests requests;
+    hook_->BeforeStep(t_s, in_, requests);
+    if (std::isfinite(requests.slope_deg)) ApplySlope(requests.slope_deg);
+  }
   out_ = control::Step(params_, state_, in_);
+  if (hook_) hook_->AfterStep(t_s, readings, out_);
   ToRigCommands(out_, commands);
   commands.t_s = t_s;
   return true;

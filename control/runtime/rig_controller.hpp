@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <limits>
 
 #include "control/core/controller.hpp"
 #include "control/runtime/rig_io.hpp"
@@ -25,6 +26,19 @@ void ToRigCommands(const control::ControllerOutput& out, RigCommands& commands) 
 // One log row from the cycle's readings and output.
 RigLogRow MakeLogRow(const RigReadings& readings, const control::ControllerOutput& out) noexcept;
 
+// A slow-path peer's window on the loop (the VR link, control/vr): called inside Cycle, before the step (it may set
+// the VR inputs of `in` and ask for a new terrain slope) and after it (it may publish the output). Both run at the
+// control rate: no lock, no allocation, no blocking call, no throw.
+struct CycleRequests {
+  double slope_deg = std::numeric_limits<double>::quiet_NaN();  // a new world slope from here on (0: flat)
+};
+class CycleHook {
+ public:
+  virtual ~CycleHook() = default;
+  virtual void BeforeStep(double t_s, control::ControllerInput& in, CycleRequests& requests) noexcept = 0;
+  virtual void AfterStep(double t_s, const RigReadings& readings, const control::ControllerOutput& out) noexcept = 0;
+};
+
 class RigController {
  public:
   RigController(const control::ControllerParams& params, double t0_s);
@@ -38,6 +52,9 @@ class RigController {
   // A next-step height from the VR engine (metres above the ground); taken at the next cycle.
   void SetNextStepHeight(double h_m) noexcept { next_step_height_m_.store(h_m, std::memory_order_relaxed); }
 
+  // Slow path, before the loop: the hook called in every Cycle (nullptr: none). Not owned.
+  void SetHook(CycleHook* hook) noexcept { hook_ = hook; }
+
   const control::ControllerOutput& output() const noexcept { return out_; }
   const control::ControllerParams& params() const noexcept { return params_; }
   const control::ControllerInput& last_input() const noexcept { return in_; }
@@ -49,6 +66,9 @@ class RigController {
   control::ControllerOutput out_{};
   std::atomic<bool> activate_{false}, reset_{false};
   std::atomic<double> next_step_height_m_;
+  CycleHook* hook_ = nullptr;
+  control::Terrain base_terrain_;  // the terrain the params were built with (a VR slope is rebased on it)
+  void ApplySlope(double slope_deg) noexcept;
 };
 
 }  // namespace forcebot::runtime

@@ -334,6 +334,7 @@ ReplayResult RunReplay(const ReplayOptions& o) {
   if (!rig.Start(error)) throw std::runtime_error("simulated rig did not start: " + error);
 
   runtime::RigController controller(params, 0.0);
+  controller.SetHook(o.hook);
   controller.RequestActivate();
   runtime::LoopOptions lo;
   lo.period_s = r.profile.control.period_s;

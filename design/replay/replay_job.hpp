@@ -27,6 +27,7 @@
 
 #include "control/profile/rig_profile.hpp"
 #include "control/runtime/loop.hpp"
+#include "control/runtime/rig_controller.hpp"
 #include "control/runtime/rig_log.hpp"
 #include "design/mocap/trial.hpp"
 #include "design/sim/user_motion.hpp"
@@ -58,6 +59,7 @@ struct ReplayOptions {
   double transition_window_s = 0.05;
   std::uint64_t seed = 1;
   std::string out_dir = "out/replay";
+  runtime::CycleHook* hook = nullptr; // called in every controller cycle (the VR link, --vr-listen); not owned
 };
 
 struct ReplayResult {

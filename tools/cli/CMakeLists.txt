@@ -1,6 +1,10 @@
 # The forcebot command-line program: one binary, a subcommand per job.
-add_executable(forcebot main.cpp cmd_size.cpp cmd_replay.cpp cmd_fit.cpp cmd_render.cpp cmd_can.cpp rig_can.cpp)
+add_executable(forcebot main.cpp cmd_size.cpp cmd_replay.cpp cmd_fit.cpp cmd_render.cpp cmd_can.cpp rig_can.cpp
+  cmd_vr.cpp vr_session.cpp)
 forcebot_target(forcebot)
 target_compile_definitions(forcebot PRIVATE FORCEBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(forcebot PRIVATE CLI11::CLI11 forcebot_size_run forcebot_replay forcebot_fit forcebot_report_jobs forcebot_can)
+target_link_libraries(forcebot PRIVATE CLI11::CLI11 forcebot_size_run forcebot_replay forcebot_fit forcebot_report_jobs forcebot_can
+  forcebot_vr)
 set_target_properties(forcebot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Asio's scheduler trips -Wnull-dereference when inlined (a false positive inside Boost 1.74).
+set_source_files_properties(vr_session.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

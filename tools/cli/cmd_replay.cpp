@@ -6,12 +6,14 @@
 #include <memory>
 
 #include "control/common/input_error.hpp"
+#include "control/profile/profile_io.hpp"
 #include "control/runtime/loop.hpp"
 #include "design/replay/replay_job.hpp"
 #include "reports/progress.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/rig_can.hpp"
 #include "tools/cli/trial_flags.hpp"
+#include "tools/cli/vr_session.hpp"
 #include "tools/report/replay_report.hpp"
 
 namespace forcebot::cli {
@@ -31,6 +33,7 @@ struct ReplayFlags {
   std::string out = "out/replay";
   std::string backend = "sim";
   bool no_report = false;
+  VrFlags vr;                 // rig only: --vr-listen
 };
 
 void AddReplayFlags(CLI::App* cmd, ReplayFlags& f) {
@@ -77,9 +80,14 @@ int RunReplayCommand(const ReplayFlags& f, bool realtime) {
   }
   reports::Progress progress(realtime ? "forcebot rig" : "forcebot replay",
                              1 + (f.no_report ? 0 : report_jobs::kReplayReportSteps));
-  const replay::ReplayResult r = replay::RunReplay(Resolve(f, realtime));
+  VrSession vr(f.vr, f.vr.listen.empty() ? profile::RigProfile{} : profile::LoadProfileOrThrow(f.profile), f.out,
+               "forcebot rig");
+  replay::ReplayOptions options = Resolve(f, realtime);
+  options.hook = vr.hook();
+  const replay::ReplayResult r = replay::RunReplay(options);
   progress.Advance();
   auto written = replay::WriteReplayOutputs(r);
+  for (const auto& p : vr.Finish()) written.push_back(p);
   std::string report_path;
   if (!f.no_report) {
     report_jobs::ReportOptions ro;
@@ -131,6 +139,7 @@ void RegisterReplay(CLI::App& app, Registry& registry) {
   rig->add_flag("--dry-run", *dry_run,
                 "can: everything but enabling the drives (interfaces, nodes, configuration, tare); the trial flags "
                 "are ignored with --backend can");
+  AddVrFlags(rig, rig_flags->vr);
   rig_flags->out = "out/rig";
   registry.Add("rig", [rig_flags, dry_run] {
     if (rig_flags->backend == "can") {
@@ -139,6 +148,7 @@ void RegisterReplay(CLI::App& app, Registry& registry) {
       o.duration_s = rig_flags->duration_s;
       o.dry_run = *dry_run;
       o.out_dir = rig_flags->out;
+      o.vr = rig_flags->vr;
       return RunRigCan(o);
     }
     return RunReplayCommand(*rig_flags, true);

@@ -120,6 +120,8 @@ int RunRigCan(const RigCanOptions& o) {
 
   // 4. The loop, ended by the supervisor's safe stop (duration, signal or fault), then the ordered shutdown.
   runtime::RigController controller(params, 0.0);
+  VrSession vr(o.vr, prof, o.out_dir, who);
+  controller.SetHook(vr.hook());
   can::CanSessionOptions so;
   so.period_s = prof.control.period_s;
   so.duration_s = o.duration_s > 0 ? o.duration_s : 1e9;
@@ -133,6 +135,7 @@ int RunRigCan(const RigCanOptions& o) {
   backend.Stop();
 
   runtime::WriteRigLogCsv(log.rows(), o.out_dir + "/log.csv");
+  vr.Finish();
   const bool clean_stop = res.fault == control::FaultCode::kIoFault &&
                           res.reason.rfind("host: safe stop requested", 0) == 0;
   write_report({{"loop",

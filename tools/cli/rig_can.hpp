@@ -11,6 +11,8 @@
 
 #include <string>
 
+#include "tools/cli/vr_session.hpp"
+
 namespace forcebot::cli {
 
 struct RigCanOptions {
@@ -18,6 +20,7 @@ struct RigCanOptions {
   double duration_s = 0.0;    // loop time to run; 0: until a signal
   bool dry_run = false;       // everything but enabling the drives
   std::string out_dir = "out/rig";
+  VrFlags vr;                 // --vr-listen: the VR link, hooked into the controller's cycle
 };
 
 int RunRigCan(const RigCanOptions& options);

@@ -1,0 +1,96 @@
+// One VR link for one run (see vr_session.hpp).
+#include "tools/cli/vr_session.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "control/common/input_error.hpp"
+#include "control/vr/urdf.hpp"
+#include "tools/cli/trial_flags.hpp"
+
+namespace forcebot::cli {
+
+void AddVrFlags(CLI::App* cmd, VrFlags& f) {
+  cmd->add_option("--vr-listen", f.listen,
+                  "serve the VR link (forcebot-vr/1 WebSocket at /ws, the browser client at /) on HOST:PORT; port 0 = "
+                  "any free port (printed, and in OUT/vr.json); any HOST other than 127.0.0.1 needs FORCEBOT_VR_TOKEN");
+  cmd->add_option("--vr-rate", f.rate_hz, "VR state messages per second (1..1000)")->capture_default_str();
+}
+
+VrSession::VrSession(const VrFlags& f, const profile::RigProfile& prof, const std::string& out_dir, const char* who,
+                     bool read_only)
+    : out_dir_(out_dir), who_(who) {
+  if (f.listen.empty()) return;
+  vr::ServerOptions o;
+  vr::ParseListen(f.listen, o.host, o.port);
+  host_ = o.host;
+  o.rate_hz = f.rate_hz;
+  if (const char* t = std::getenv("FORCEBOT_VR_TOKEN")) o.token = t;
+  if (const char* origins = std::getenv("FORCEBOT_VR_ORIGINS")) {
+    std::stringstream ss(origins);
+    for (std::string s; std::getline(ss, s, ',');)
+      if (!s.empty()) o.allowed_origins.push_back(s);
+  }
+  o.static_root = SourceDir() + "/tools/vr-client";
+  o.read_only = read_only;
+  o.rig_json = vr::RigDescriptionJson(prof);
+  o.urdf = vr::RigUrdf(prof);
+  link_ = std::make_unique<vr::VrLink>();
+  server_ = std::make_unique<vr::VrServer>(*link_, o, vr::LimitsFromProfile(prof));
+  server_->Start();
+  WriteJson(false);
+  std::cout << who_ << ": VR link forcebot-vr/1 on ws://" << host_ << ":" << server_->port() << "/ws, page http://"
+            << host_ << ":" << server_->port() << "/" << std::endl;
+}
+
+VrSession::~VrSession() {
+  if (server_) server_->Stop();
+}
+
+void VrSession::WriteJson(bool final_counts) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir_, ec);
+  const std::string port = std::to_string(server_->port());
+  nlohmann::json j = {{"protocol", vr::kProtocol},
+                      {"host", host_},
+                      {"port", server_->port()},
+                      {"ws", "ws://" + host_ + ":" + port + "/ws"},
+                      {"page", "http://" + host_ + ":" + port + "/"}};
+  if (final_counts) {
+    const vr::ServerStats s = server_->stats();
+    j["counts"] = {{"connections", s.connections},   {"http_requests", s.http_requests},
+                   {"refused_401", s.refused_401},   {"refused_403", s.refused_403},
+                   {"refused_503", s.refused_503},   {"messages_in", s.messages_in},
+                   {"inputs_to_loop", s.inputs_to_loop}, {"errors_sent", s.errors_sent},
+                   {"states_sent", s.states_sent},   {"rate_limited", s.rate_limited},
+                   {"queue_full", s.queue_full},     {"too_big", s.too_big},
+                   {"contacts_logged", link_->contacts().size()}, {"contacts_dropped", link_->contacts_dropped()}};
+  }
+  const std::string path = out_dir_ + "/vr.json";
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot write");
+  out << j.dump(2) << "\n";
+}
+
+std::vector<std::string> VrSession::Finish() {
+  if (!server_) return {};
+  server_->Stop();
+  WriteJson(true);
+  const std::string csv = out_dir_ + "/vr_contacts.csv";
+  std::FILE* f = std::fopen(csv.c_str(), "w");
+  if (!f) throw InputError(csv + ": cannot write");
+  std::fprintf(f, "t_s,foot,vr_t_s,vr_contact,rig_stance\n");
+  for (const auto& c : link_->contacts())
+    std::fprintf(f, "%.3f,%s,%.3f,%d,%d\n", c.t_s, c.foot == 0 ? "right" : "left", c.vr_t_s, c.vr_contact ? 1 : 0,
+                 c.rig_stance ? 1 : 0);
+  std::fclose(f);
+  return {out_dir_ + "/vr.json", csv};
+}
+
+}  // namespace forcebot::cli
