@@ -250,7 +250,7 @@ TEST(Supervisor, ThresholdsAreNotTrippedJustInsideThem) {
       in.sensor[1].force_z_N = -1999.9;
       in.axis[0].v_mps = 1.09;  // inside the 0.1 m/s overshoot margin
       in.axis[1].x_m = 0.5 + 0.0049;
-      in.vr_heartbeat_t_s = in.t_s - 0.3 + 1e-9;  // a VR side at its timeout is not lost; NaN (none) never is
+      in.vr_heartbeat_t_s = in.t_s - 0.29;  // with the 10 ms gap below: 0.3 s - 1e-9, inside the VR timeout
     });
   }
   b.t += 0.01 - kT - 1e-9;  // a 10 ms gap is not a timeout

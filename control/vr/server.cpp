@@ -3,6 +3,9 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <boost/asio/ip/address.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -362,9 +365,12 @@ void VrServer::Impl::Accept() {
 }
 
 void VrServer::Impl::Tick() {
-  next_tick += std::chrono::microseconds(static_cast<long>(1e6 / opt.rate_hz));
+  const auto period = std::chrono::microseconds(static_cast<long>(1e6 / opt.rate_hz));
+  next_tick += period;
   const auto now = std::chrono::steady_clock::now();
-  if (next_tick < now) next_tick = now;  // a late tick does not burst
+  // Late ticks fire at once (each sends the newest state, so the rate holds on a busy machine); more than ten
+  // periods late, the schedule restarts from now instead of bursting.
+  if (next_tick + 10 * period < now) next_tick = now;
   tick.expires_at(next_tick);
   tick.async_wait([this](beast::error_code ec) {
     if (ec) return;
@@ -405,9 +411,13 @@ void VrServer::Start() {
   s.next_tick = std::chrono::steady_clock::now();
   s.Tick();
   thread_ = std::thread([&s] {
-    // Not real time: if main() made the process SCHED_FIFO, this thread goes back to normal scheduling.
+    // Not real time: if main() made the process SCHED_FIFO, this thread goes back to normal scheduling, where it
+    // asks for a larger share (nice -10) so that the state ticks keep their rate on a busy machine. Both need the
+    // privilege the loop's SCHED_FIFO needs: without it the thread stays as it is (and so does the loop), and the
+    // loop always preempts it.
     sched_param sp{};
-    pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+    if (pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp) == 0)
+      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), -10);
     s.ioc.run();
   });
 }

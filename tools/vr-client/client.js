@@ -3,8 +3,9 @@
 // (flat ground, a raised tile, stairs, uneven tiles) and a camera following the travel; computes from that world
 // each foot's contact and the height under its next landing, and sends them (terrain, contact), with heartbeats
 // at 10 Hz; STOP sends a stop. It never commands motion.
-// Latency: pings align the page clock to the server's CLOCK_MONOTONIC (offset from the least-delayed ping, the
-// NTP rule); each state's receipt time minus its mono_s is the latency from the loop's publish to this page.
+// The link runs in a worker (link-worker.js): heartbeats and receipt times do not wait for rendering. Latency: pings
+// align the worker's clock to the rig's CLOCK_MONOTONIC; each state's receipt time minus its mono_s is the latency
+// from the loop's publish to this browser.
 // window.vr exposes what the tests read (counts, latencies, messages sent and received).
 import * as THREE from 'three';
 import URDFLoader from 'urdf-loader';
@@ -24,7 +25,7 @@ const heightAt = (x) => { for (const [a, b, h] of world) if (x >= a && x < b) re
 
 const vr = window.vr = {
   connected: false, role: null, hello: null, states: 0, firstStateMs: null, lastStateMs: null,
-  latenciesMs: [], offsetMs: null, bestRttMs: Infinity, sent: [], received: { hello: [], state: [], error: [], pong: [] },
+  rawMs: [], recvMs: [], offsetMs: null, bestRttMs: Infinity, sent: [], received: { hello: [], state: [], error: [], pong: [] },
   lastState: null, xMin: [Infinity, Infinity], xMax: [-Infinity, -Infinity], world,
 };
 
@@ -32,7 +33,8 @@ const vr = window.vr = {
 const view = document.getElementById('view');
 let renderer = null;
 try {
-  renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(1);
   renderer.setSize(innerWidth, innerHeight);
   view.appendChild(renderer.domElement);
 } catch (e) {
@@ -54,12 +56,12 @@ rigFrame.add(worldGroup);
 let ground0 = 0.1;
 function buildWorld() {
   worldGroup.clear();
-  const floor = new THREE.Mesh(new THREE.BoxGeometry(40, 1.2, 0.01), new THREE.MeshStandardMaterial({ color: 0x3b4a3b }));
+  const floor = new THREE.Mesh(new THREE.BoxGeometry(40, 1.2, 0.01), new THREE.MeshStandardMaterial({ color: 0x3b4a3b, transparent: true, opacity: 0.45 }));  // the rig shows below
   floor.position.set(18, 0, ground0 - 0.005);
   worldGroup.add(floor);
   for (const [a, b, h] of world) {
     const tile = new THREE.Mesh(new THREE.BoxGeometry(b - a, 1.0, Math.abs(h) + 0.01),
-      new THREE.MeshStandardMaterial({ color: h > 0 ? 0x8a7a5a : 0x4a5a7a }));
+      new THREE.MeshStandardMaterial({ color: h > 0 ? 0x8a7a5a : 0x4a5a7a, transparent: true, opacity: 0.7 }));
     tile.position.set((a + b) / 2, 0, ground0 + h / 2);
     worldGroup.add(tile);
   }
@@ -71,46 +73,52 @@ const feet = [0x66aaff, 0xffaa66].map((c) => {
 });
 let robot = null;
 
-function render() {
+let lastRenderMs = 0, renderedSeq = -1;
+function render(nowMs) {
+  requestAnimationFrame(render);
   const s = vr.lastState;
+  if (nowMs - lastRenderMs < 33 || (s && s.seq === renderedSeq)) return;  // at most 30 fps, only what is new
+  lastRenderMs = nowMs;
+  renderedSeq = s ? s.seq : -1;
   const travel = s ? s.travel_x_m : 0;
   worldGroup.position.set(-travel, 0, s ? -s.travel_z_m : 0);
   camera.position.set(0.2, 1.3, 1.9);
   camera.lookAt(0.1, 0.15, 0);
   if (renderer) renderer.render(scene, camera);
-  requestAnimationFrame(render);
 }
 requestAnimationFrame(render);
 
-// --- link ---
-const ws = new WebSocket(wsUrl);
+// --- link (in a worker: link-worker.js) ---
+const link = new Worker('/link-worker.js');
+const $ = (id) => document.getElementById(id);
 const send = (msg) => {
-  if (ws.readyState !== WebSocket.OPEN) return;
   const now = performance.now();
   // The loop time it is sent at (the last state's time plus the time since it arrived), for the tests.
-  const loopT = vr.lastState ? vr.lastState.t_s + (now - vr.lastStateMs) / 1000 : null;
-  vr.sent.push({ msg, page_ms: now, loop_t_s: loopT });
-  ws.send(JSON.stringify(msg));
+  vr.sendTimes.push(vr.lastState ? vr.lastState.t_s + (now - vr.lastStateMs) / 1000 : null);
+  link.postMessage({ cmd: 'send', msg });
 };
-const $ = (id) => document.getElementById(id);
-ws.onopen = () => { vr.connected = true; $('conn').textContent = 'connected'; };
-ws.onclose = () => { vr.connected = false; $('conn').textContent = 'disconnected'; };
 document.getElementById('stop').onclick = () => send({ type: 'stop', reason: 'operator pressed STOP' });
-
-let pingId = 0;
-setInterval(() => send({ type: 'ping', id: ++pingId, client_t_ms: performance.now() }), 200);
-setInterval(() => { if (vr.role === 'controller') send({ type: 'heartbeat' }); }, 100);
-
+vr.sendTimes = [];
 const keep = (type, msg) => { const l = vr.received[type]; if (l && l.length < 20) l.push(msg); };
-ws.onmessage = (ev) => {
-  const now = performance.now();
-  const msg = JSON.parse(ev.data);
+link.onmessage = (ev) => {
+  const e = ev.data;
+  if (e.kind === 'open') { vr.connected = true; $('conn').textContent = 'connected'; return; }
+  if (e.kind === 'close') { vr.connected = false; vr.closeCode = e.code; $('conn').textContent = 'disconnected'; return; }
+  if (e.kind === 'sent') {
+    // terrain / contact / stop carry the loop time the page sent them at; heartbeats and pings come from the worker
+    const own = e.msg.type === 'terrain' || e.msg.type === 'contact' || e.msg.type === 'stop';
+    vr.sent.push({ msg: e.msg, loop_t_s: own ? vr.sendTimes.shift() : null });
+    return;
+  }
+  const msg = e.msg;
   keep(msg.type, msg);
+  vr.bestRttMs = e.bestRttMs;
+  vr.offsetMs = e.offsetMs;
   if (msg.type === 'hello') onHello(msg);
-  else if (msg.type === 'state') onState(msg, now);
-  else if (msg.type === 'pong') onPong(msg, now);
+  else if (msg.type === 'state') { vr.recvMs.push(e.recvMs); onState(msg, performance.now(), e.rawMs); }
   else if (msg.type === 'error') console.warn('forcebot-vr error:', msg.message);
 };
+link.postMessage({ cmd: 'connect', url: wsUrl });
 
 function onHello(h) {
   vr.hello = { rate_hz: h.rate_hz, role: h.role, rig: h.rig };
@@ -123,23 +131,16 @@ function onHello(h) {
   vr.urdfJoints = Object.keys(robot.joints);
 }
 
-function onPong(p, now) {
-  const rtt = now - p.client_t_ms;
-  if (rtt < vr.bestRttMs) {  // the least-delayed exchange sets the offset (page clock + offset = server clock)
-    vr.bestRttMs = rtt;
-    vr.offsetMs = p.server_mono_s * 1000 - (p.client_t_ms + rtt / 2);
-  }
-  vr.pongs = (vr.pongs || 0) + 1;
-}
-
 const sentHeight = [null, null];
 const sentContact = [null, null];
-function onState(s, now) {
+// Latencies with the best clock offset known now (the offset of an early, slower ping would bias them).
+vr.latencies = () => (vr.offsetMs === null ? [] : vr.rawMs.map((r) => r + vr.offsetMs));
+function onState(s, now, rawMs) {
   vr.states++;
   if (vr.firstStateMs === null) vr.firstStateMs = now;
   vr.lastStateMs = now;
   vr.lastState = s;
-  if (vr.offsetMs !== null && vr.pongs >= 5) vr.latenciesMs.push(now + vr.offsetMs - s.mono_s * 1000);
+  vr.rawMs.push(rawMs);
   const names = ['right', 'left'];
   names.forEach((name, i) => {
     const f = s.feet[name];
@@ -169,8 +170,8 @@ function onState(s, now) {
   $('speed').textContent = `${s.walk_speed_mps.toFixed(2)} m/s`;
   $('travel').textContent = `${s.travel_x_m.toFixed(2)} m, ${s.travel_z_m.toFixed(3)} m`;
   $('terrain').textContent = `next: right ${sentHeight[0] ?? '-'} m, left ${sentHeight[1] ?? '-'} m`;
-  const l = vr.latenciesMs;
-  if (l.length > 10 && vr.states % 30 === 0) {
+  if (vr.offsetMs !== null && vr.states % 30 === 0) {
+    const l = vr.latencies();
     const sorted = [...l].sort((a, b) => a - b);
     $('latency').textContent = `median ${sorted[Math.floor(sorted.length / 2)].toFixed(2)} ms, ` +
       `p99 ${sorted[Math.floor(sorted.length * 0.99)].toFixed(2)} ms (n ${sorted.length})`;

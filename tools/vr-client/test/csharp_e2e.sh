@@ -10,7 +10,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 rm -rf "$out"; mkdir -p "$out"
 mcs -warnaserror+ -out:"$out/ForceBotVrClientTest.exe" -r:System.Runtime.Serialization.dll \
   "$here/unity/ForceBotVrClient.cs" "$here/unity/ForceBotVrClientTest.cs"
-"$forcebot" rig --backend sim --vr-listen 127.0.0.1:0 --time-scale 2.8 --cycles 3 --duration 7 --out "$out/rig" \
+"$forcebot" rig --backend sim --vr-listen 127.0.0.1:0 --time-scale 2.8 --cycles 4 --duration 10 --out "$out/rig" \
   --no-report > "$out/rig.txt" 2>&1 &
 rig=$!
 trap 'kill "$rig" 2>/dev/null || true' EXIT

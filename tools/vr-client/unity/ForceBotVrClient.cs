@@ -160,11 +160,16 @@ namespace ForceBot.Vr
             return l;
         }
 
-        // Latency of a state from the rig loop's publish to its receipt here [ms] (NaN before the clock is aligned).
+        // Latency of a state from the rig loop's publish to its receipt here [ms], with the best clock offset known
+        // now (NaN before the clock is aligned). For a figure over a run, keep ReceivedMs - MonoS * 1000 per state
+        // and add OffsetMs at the end: an early offset comes from a slower ping.
         public double LatencyMs(State s)
         {
             return ClockAligned ? s.ReceivedMs + offsetMs - s.MonoS * 1000.0 : double.NaN;
         }
+        // This client's Stopwatch + OffsetMs = the rig's CLOCK_MONOTONIC [ms]; BestRttMs bounds its error (half of it).
+        public double OffsetMs { get { return offsetMs; } }
+        public double BestRttMs { get { return bestRttMs; } }
 
         static string FootName(Foot f) { return f == Foot.Right ? "right" : "left"; }
         static string Num(double v) { return v.ToString("R", CultureInfo.InvariantCulture); }
@@ -256,9 +261,11 @@ namespace ForceBot.Vr
             }
         }
 
+        static readonly ConcurrentDictionary<Type, DataContractJsonSerializer> serializers =
+            new ConcurrentDictionary<Type, DataContractJsonSerializer>();
         static T Parse<T>(string text)
         {
-            var ser = new DataContractJsonSerializer(typeof(T));
+            var ser = serializers.GetOrAdd(typeof(T), t => new DataContractJsonSerializer(t));
             using (var ms = new MemoryStream(Encoding.UTF8.GetBytes(text))) return (T)ser.ReadObject(ms);
         }
 

@@ -32,13 +32,14 @@ static class ForceBotVrClientTest
             c.StartHeartbeats();
             c.StateReceived += s =>
             {
-                var l = c.LatencyMs(s);
-                if (!double.IsNaN(l)) lock (lat) lat.Add(l);
+                if (c.ClockAligned) lock (lat) lat.Add(s.ReceivedMs - s.MonoS * 1000.0);  // + the final offset below
                 xMin = Math.Min(xMin, s.Feet.Right.XM);
                 xMax = Math.Max(xMax, s.Feet.Right.XM);
             };
             var t0 = DateTime.UtcNow;
-            while (!c.ClockAligned && (DateTime.UtcNow - t0).TotalSeconds < 3) Thread.Sleep(20);
+            // The loop starts once the rig has loaded the trial: wait for states, and for the clock alignment.
+            while ((c.StatesReceived < 10 || !c.ClockAligned) && (DateTime.UtcNow - t0).TotalSeconds < 15) Thread.Sleep(20);
+            Check(c.StatesReceived >= 10 && c.ClockAligned, "states arrive and the clock is aligned");
             int n0 = c.StatesReceived;
             var m0 = c.NowMs;
             c.SendStepHeightAsync(Foot.Right, 0.0).Wait();
@@ -57,13 +58,15 @@ static class ForceBotVrClientTest
             while ((c.Latest == null || c.Latest.Fault != "vr_stop") && DateTime.UtcNow < deadline) Thread.Sleep(10);
             Check(c.Latest != null && c.Latest.Fault == "vr_stop", "stop -> fault vr_stop (" + (c.Latest == null ? "none" : c.Latest.Fault) + ")");
             List<double> sorted;
-            lock (lat) sorted = lat.OrderBy(x => x).ToList();
+            lock (lat) sorted = lat.Select(x => x + c.OffsetMs).OrderBy(x => x).ToList();
+            Check(sorted.Count == 0 || sorted[0] > -(c.BestRttMs / 2 + 0.2),
+                  "clock alignment: min latency " + F(sorted.Count > 0 ? sorted[0] : 0) + " ms, best rtt " + F(c.BestRttMs) + " ms");
             Check(sorted.Count > 50, "latencies measured: " + sorted.Count);
             double med = sorted.Count > 0 ? sorted[sorted.Count / 2] : double.NaN;
             double p99 = sorted.Count > 0 ? sorted[(int)(0.99 * (sorted.Count - 1))] : double.NaN;
             Console.WriteLine("latency loop -> C# client: median " + F(med) + " ms, p99 " + F(p99) + " ms (n " + sorted.Count + ", " + c.Hello.RateHz + " Hz)");
             File.WriteAllText(args[2], "{\"client\":\"csharp\",\"rate_hz\":" + c.Hello.RateHz.ToString(CultureInfo.InvariantCulture) +
-                ",\"state_rate_hz\":" + F(rate) + ",\"latency_ms\":{\"median\":" + F(med) + ",\"p99\":" + F(p99) + ",\"n\":" + sorted.Count + "}}\n");
+                ",\"state_rate_hz\":" + F(rate) + ",\"latency_ms\":{\"median\":" + F(med) + ",\"p99\":" + F(p99) + ",\"n\":" + sorted.Count + "},\"best_rtt_ms\":" + F(c.BestRttMs) + "}\n");
         }
         return failures == 0 ? 0 : 1;
     }
