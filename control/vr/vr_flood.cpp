@@ -2,7 +2,7 @@
 // against anything but this machine: 127.0.0.1 only, bounded in count and time.
 //   vr_flood PORT [TOTAL_MESSAGES=100000] [SECONDS=20]
 // Eight clients at once: one sends valid terrain at 10 kHz (the controller, it connects first); three send
-// malformed JSON, wrong types and unknown types as fast as they can; one sends 1 MiB frames (each closes its
+// malformed JSON, wrong types and unknown types (about 3 kHz each); one sends 1 MiB frames (each closes its
 // connection: it reconnects); one opens slow handshakes (a partial HTTP request left hanging, 16 at a time); one
 // sends viewer stops, binary frames and out-of-limit terrain; one is a viewer that only reads and counts the states
 // that keep coming. Prints what was sent, per kind, and the states the reader saw.
@@ -93,9 +93,11 @@ int main(int argc, char** argv) {
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // so that it is the controller
   // 1-3: malformed JSON, wrong types, unknown types.
-  threads.emplace_back([&] { results[1] = Sender([](long i) { return "{\"type\":\"terrain\",\"foot\":" + std::to_string(i); }, false, {}); });
-  threads.emplace_back([&] { results[2] = Sender([](long) { return std::string(R"({"type":"contact","foot":["r"],"contact":"yes","t_s":{}})"); }, false, {}); });
-  threads.emplace_back([&] { results[3] = Sender([](long i) { return "{\"type\":\"x" + std::to_string(i) + "\",\"vx_mps\":1e308}"; }, false, {}); });
+  // (paced at about 3 kHz each, so that the 10^5 messages span most of the run rather than its first seconds)
+  const std::chrono::microseconds kGap(300);
+  threads.emplace_back([&] { results[1] = Sender([](long i) { return "{\"type\":\"terrain\",\"foot\":" + std::to_string(i); }, false, kGap); });
+  threads.emplace_back([&] { results[2] = Sender([](long) { return std::string(R"({"type":"contact","foot":["r"],"contact":"yes","t_s":{}})"); }, false, kGap); });
+  threads.emplace_back([&] { results[3] = Sender([](long i) { return "{\"type\":\"x" + std::to_string(i) + "\",\"vx_mps\":1e308}"; }, false, kGap); });
   // 4: 1 MiB frames, bounded to 200 (each closes its connection).
   threads.emplace_back([&] {
     const std::string big = R"({"type":"stop","reason":")" + std::string(1 << 20, 'x') + "\"}";
@@ -138,7 +140,7 @@ int main(int argc, char** argv) {
   // 6: a viewer's stops, binary frames, out-of-limit terrain.
   threads.emplace_back([&] {
     results[6] = Sender([](long i) {
-      return i % 2 ? std::string(R"({"type":"stop"})") : std::string(R"({"type":"terrain","slope_deg":89})"); }, true, {});
+      return i % 2 ? std::string(R"({"type":"stop"})") : std::string(R"({"type":"terrain","slope_deg":89})"); }, true, kGap);
   });
   // 7: a viewer that reads: the states keep coming.
   threads.emplace_back([&] {

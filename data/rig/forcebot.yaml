@@ -253,6 +253,9 @@ safety:
   sensor_max_force_N_source: "setting below the ATI Mini58 range (Fx/Fy ~2800 N, recalled) and above a 90 kg user's ~1.3 kN single-foot peak"
   sensor_max_force_N_verified: false
   command_timeout_s: 0.01
+  vr_heartbeat_timeout_s: 0.3
+  vr_heartbeat_timeout_s_source: "assumption: three missed 10 Hz heartbeats of the VR side (forcebot-vr/1 heartbeat); the E-stop's rule of more than 2 periods plus one for a network hop"
+  vr_heartbeat_timeout_s_verified: false
 
 sensor:
   stiffness_N_per_m: 2.0e5

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # The flood figure (not part of tools/test: it takes about a minute): the same real-time rig run twice,
 # `forcebot rig --backend sim --vr-listen 127.0.0.1:0` on subject01 at 0.4 m/s, once without clients and once with
-# vr_flood (8 clients, 10^5 messages, 127.0.0.1 only) from t = 3 s; prints each run's loop overruns and step-time
+# vr_flood (8 clients, 10^5 messages, 127.0.0.1 only) from t = 2 s for at most 13 s; prints each run's loop overruns and step-time
 # p99 (replay.json), the rig's RSS when the flood starts and after it ends, and the server's counts (vr.json).
 # Usage: tools/vr-client/test/flood.sh [BUILD_DIR=build] [OUT=out/vr-flood]
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
 build="${1:-$top/build}"; out="${2:-$top/out/vr-flood}"
 rm -rf "$out"; mkdir -p "$out"
-args=(rig --backend sim --vr-listen 127.0.0.1:0 --time-scale 2.8 --cycles 8 --duration 24 --no-report)
+args=(rig --backend sim --vr-listen 127.0.0.1:0 --time-scale 2.8 --cycles 6 --duration 16 --no-report)
 rss() { awk '/VmRSS/ {print $2}' "/proc/$1/status"; }
 figures() { python3 - "$1" <<'PY'
 import json, sys
@@ -24,9 +24,9 @@ echo "without clients: $(figures "$out/quiet")"
 rig=$!
 for _ in $(seq 200); do [ -s "$out/flood/vr.json" ] && break; sleep 0.05; done
 port=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["port"])' "$out/flood/vr.json")
-sleep 3
+sleep 2
 rss0=$(rss "$rig")
-"$build/control/vr/vr_flood" "$port" 100000 16 | tee "$out/vr_flood.txt"
+"$build/control/vr/vr_flood" "$port" 100000 13 | tee "$out/vr_flood.txt"
 sleep 1
 rss1=$(rss "$rig")
 wait "$rig" || true
