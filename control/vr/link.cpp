@@ -7,7 +7,7 @@
 
 namespace forcebot::vr {
 
-VrLink::VrLink(std::size_t contact_capacity) { contacts_.reserve(contact_capacity); }
+VrLink::VrLink(std::size_t input_capacity) { records_.reserve(input_capacity); }
 
 void VrLink::BeforeStep(double t_s, control::ControllerInput& in, runtime::CycleRequests& requests) noexcept {
   const std::uint64_t hb = heartbeats_.load(std::memory_order_relaxed);
@@ -16,20 +16,16 @@ void VrLink::BeforeStep(double t_s, control::ControllerInput& in, runtime::Cycle
     heartbeat_t_s_ = t_s;
   }
   in.vr_heartbeat_t_s = heartbeat_t_s_;
-  if (stop_.exchange(false, std::memory_order_relaxed)) in.vr_stop_request = true;
+  in.vr_stop_request = stop_.exchange(false, std::memory_order_relaxed);  // one cycle: the supervisor latches it
   // Inputs: a bounded number per cycle (the queue holds at most 255; the server's rate limit keeps it short).
   VrInput v;
   for (int n = 0; n < 16 && inputs_.TryPop(v); ++n) {
-    switch (v.kind) {
-      case InputKind::kStepHeight: step_height_m_[v.foot & 1u] = v.value; break;
-      case InputKind::kSlope: requests.slope_deg = v.value; break;
-      case InputKind::kContact:
-        if (contacts_.size() < contacts_.capacity()) {
-          contacts_.push_back({t_s, v.vr_t_s, v.foot, v.contact, stance_[v.foot & 1u]});  // within capacity
-        } else {
-          ++contacts_dropped_;
-        }
-        break;
+    if (v.kind == InputKind::kStepHeight) step_height_m_[v.foot & 1u] = v.value;
+    if (v.kind == InputKind::kSlope) requests.slope_deg = v.value;
+    if (records_.size() < records_.capacity()) {  // within capacity: no allocation
+      records_.push_back({t_s, v.kind, v.foot, v.value, v.vr_t_s, v.contact, stance_[v.foot & 1u]});
+    } else {
+      ++records_dropped_;
     }
   }
   // The supervisor judges the link (kVrLinkLost); here only the terrain's part of the reaction: with the link lost,

@@ -107,19 +107,22 @@ struct VrSnapshot {
   std::array<GaitEvent, kEventRing> events{};   // events[i % kEventRing] is event i
 };
 
-// The VR side's contact beside the rig's own detection, taken in the loop (for the log).
-struct ContactRecord {
+// A VR input as the loop took it (for the log): terrain with the loop time it takes effect from, contact beside
+// the rig's own detection.
+struct InputRecord {
   double t_s = 0;               // loop time it was taken
-  double vr_t_s = 0;            // the VR side's stamp
+  InputKind kind = InputKind::kContact;
   std::uint8_t foot = 0;
-  bool vr_contact = false;      // what the VR side says
-  bool rig_stance = false;      // what the rig's gait phase says at that cycle
+  double value = 0;             // kStepHeight: m; kSlope: deg
+  double vr_t_s = 0;            // kContact: the VR side's stamp
+  bool vr_contact = false;      // kContact: what the VR side says
+  bool rig_stance = false;      // the rig's gait phase of that foot at that cycle
 };
 
 class VrLink final : public runtime::CycleHook {
  public:
-  // contact_capacity: records kept for the log (preallocated here; more are counted as dropped).
-  explicit VrLink(std::size_t contact_capacity = 100000);
+  // input_capacity: records kept for the log (preallocated here; more are counted as dropped).
+  explicit VrLink(std::size_t input_capacity = 100000);
 
   // --- loop side (RigController::Cycle, or a log player) ---
   void BeforeStep(double t_s, control::ControllerInput& in, runtime::CycleRequests& requests) noexcept override;
@@ -133,8 +136,8 @@ class VrLink final : public runtime::CycleHook {
   const VrSnapshot* TakeSnapshot() noexcept { return snapshots_.Update() ? &snapshots_.Front() : nullptr; }
 
   // --- after the loop ---
-  const std::vector<ContactRecord>& contacts() const noexcept { return contacts_; }
-  std::uint64_t contacts_dropped() const noexcept { return contacts_dropped_; }
+  const std::vector<InputRecord>& inputs() const noexcept { return records_; }
+  std::uint64_t inputs_dropped() const noexcept { return records_dropped_; }
 
  private:
   SpscQueue<VrInput, 256> inputs_;
@@ -151,8 +154,8 @@ class VrLink final : public runtime::CycleHook {
   bool link_lost_ = false;
   std::uint64_t seq_ = 0, event_count_ = 0;
   std::array<GaitEvent, VrSnapshot::kEventRing> events_{};
-  std::vector<ContactRecord> contacts_;
-  std::uint64_t contacts_dropped_ = 0;
+  std::vector<InputRecord> records_;
+  std::uint64_t records_dropped_ = 0;
 };
 
 }  // namespace forcebot::vr

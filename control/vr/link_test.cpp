@@ -136,7 +136,7 @@ TEST(VrLink, ACycleWithTheLinkAllocatesNothing) {
   g_armed = false;
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_EQ(rig.controller.output().fault, FaultCode::kVrStop);  // and the cycles did run
-  EXPECT_GT(rig.link.contacts().size(), 200u);
+  EXPECT_GT(rig.link.inputs().size(), 600u);  // every input taken is logged (in preallocated room)
 }
 
 TEST(VrLink, NoHeartbeatYetIsNoVrSideAndNoFault) {

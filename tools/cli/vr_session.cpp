@@ -70,7 +70,7 @@ void VrSession::WriteJson(bool final_counts) {
                    {"inputs_to_loop", s.inputs_to_loop}, {"errors_sent", s.errors_sent},
                    {"states_sent", s.states_sent},   {"rate_limited", s.rate_limited},
                    {"queue_full", s.queue_full},     {"too_big", s.too_big},
-                   {"contacts_logged", link_->contacts().size()}, {"contacts_dropped", link_->contacts_dropped()}};
+                   {"inputs_logged", link_->inputs().size()}, {"inputs_dropped", link_->inputs_dropped()}};
   }
   const std::string path = out_dir_ + "/vr.json";
   std::ofstream out(path);
@@ -82,13 +82,17 @@ std::vector<std::string> VrSession::Finish() {
   if (!server_) return {};
   server_->Stop();
   WriteJson(true);
-  const std::string csv = out_dir_ + "/vr_contacts.csv";
+  const std::string csv = out_dir_ + "/vr_inputs.csv";
   std::FILE* f = std::fopen(csv.c_str(), "w");
   if (!f) throw InputError(csv + ": cannot write");
-  std::fprintf(f, "t_s,foot,vr_t_s,vr_contact,rig_stance\n");
-  for (const auto& c : link_->contacts())
-    std::fprintf(f, "%.3f,%s,%.3f,%d,%d\n", c.t_s, c.foot == 0 ? "right" : "left", c.vr_t_s, c.vr_contact ? 1 : 0,
-                 c.rig_stance ? 1 : 0);
+  std::fprintf(f, "t_s,kind,foot,value,vr_t_s,vr_contact,rig_stance\n");
+  for (const auto& c : link_->inputs()) {
+    const char* kind = c.kind == vr::InputKind::kStepHeight ? "step_height_m"
+                       : c.kind == vr::InputKind::kSlope    ? "slope_deg"
+                                                            : "contact";
+    std::fprintf(f, "%.3f,%s,%s,%.4f,%.3f,%d,%d\n", c.t_s, kind, c.foot == 0 ? "right" : "left", c.value, c.vr_t_s,
+                 c.vr_contact ? 1 : 0, c.rig_stance ? 1 : 0);
+  }
   std::fclose(f);
   return {out_dir_ + "/vr.json", csv};
 }

@@ -1,8 +1,8 @@
 // `--vr-listen HOST:PORT` for every rig backend (and `forcebot vr-play`): one VR link for one run. It builds the
 // link (a runtime::CycleHook the caller hands to its RigController, whichever backend), starts the WebSocket
 // server thread, prints where it listens and writes OUT/vr.json {protocol, host, port, ws, page} before the loop;
-// Finish() stops the server and rewrites vr.json with the server's counts, and writes OUT/vr_contacts.csv (the VR
-// side's contact beside the rig's own stance detection).
+// Finish() stops the server and rewrites vr.json with the server's counts, and writes OUT/vr_inputs.csv (every VR
+// input as the loop took it, at its loop time: terrain, and contact beside the rig's own stance detection).
 // The token for an address other than 127.0.0.1 comes from the environment: FORCEBOT_VR_TOKEN. Extra allowed
 // page origins: FORCEBOT_VR_ORIGINS (comma-separated).
 #pragma once
@@ -33,7 +33,7 @@ class VrSession {
   ~VrSession();
   runtime::CycleHook* hook() noexcept { return link_.get(); }
   vr::VrLink* link() noexcept { return link_.get(); }
-  // Stops the server; writes vr.json (with counts) and vr_contacts.csv. Returns the paths written.
+  // Stops the server; writes vr.json (with counts) and vr_inputs.csv. Returns the paths written.
   std::vector<std::string> Finish();
 
  private:

@@ -89,22 +89,23 @@ test('browser client against rig --backend sim', { timeout: 90000 }, async () =>
     assert.ok(figures.latency_ms.min > -(vr.bestRttMs / 2 + 0.2), `clock alignment: min latency ${figures.latency_ms.min} ms, best rtt ${vr.bestRttMs} ms`);
     figures.load_average = readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).map(Number);
 
-    // The terrain realised: each landing at the height the page last sent for that foot, raised tile included.
-    // A landing with a message for that foot less than 150 ms before it is left out: on a loaded machine such a
-    // message may not have reached the loop yet (the p99 latency above is the scale).
+    // The terrain realised: each landing at the height the loop last took for that foot before it (vr_inputs.csv,
+    // the loop's own record, at loop time), which is a height the page sent for that foot; raised tile included.
     const replay = JSON.parse(readFileSync(join(out, 'replay.json'), 'utf8'));
     const log = readFileSync(join(out, 'log.csv'), 'utf8').trim().split('\n').map((l) => l.split(','));
     const col = Object.fromEntries(log[0].map((n, i) => [n, i]));
     const ground0 = hello.rig.workspace.ground_z_m;
-    const terrain = vr.sent.filter((s) => s.msg.type === 'terrain' && s.loop_t_s !== null);
+    const terrain = vr.sent.filter((s) => s.msg.type === 'terrain');
+    const taken = readFileSync(join(out, 'vr_inputs.csv'), 'utf8').trim().split('\n').slice(1).map((l) => l.split(','))
+      .filter((r) => r[1] === 'step_height_m').map((r) => ({ t_s: Number(r[0]), foot: r[2], h: Number(r[3]) }));
+    const pageSent = (foot) => new Set(terrain.filter((s) => s.msg.foot === foot).map((s) => s.msg.step_height_m));
     let checked = 0, raised = 0;
     for (const step of replay.steps) {
-      const sent = terrain.filter((s) => s.msg.foot === step.foot);
-      const before = sent.filter((s) => s.loop_t_s < step.t_s - 0.15);
-      const near = sent.some((s) => Math.abs(s.loop_t_s - step.t_s) <= 0.15);
-      if (!before.length || near) continue;
-      const h = before[before.length - 1].msg.step_height_m;
-      assert.ok(Math.abs(step.ground_z_m - (ground0 + h)) < 1e-6, `${step.foot} landing at ${step.t_s} s: ground ${step.ground_z_m} m, page sent ${h} m`);
+      const before = taken.filter((x) => x.foot === step.foot && x.t_s < step.t_s);
+      if (!before.length) continue;
+      const h = before[before.length - 1].h;
+      assert.ok(pageSent(step.foot).has(h), `${step.foot}: the loop took ${h} m, which the page never sent`);
+      assert.ok(Math.abs(step.ground_z_m - (ground0 + h)) < 1e-6, `${step.foot} landing at ${step.t_s} s: ground ${step.ground_z_m} m, the loop took ${h} m at ${before[before.length - 1].t_s} s`);
       // log.csv: the platform's height over the middle third of that stance.
       const p = step.foot === 'right' ? 'r_' : 'l_';
       const i0 = log.findIndex((r, i) => i > 0 && Math.abs(Number(r[col.t_s]) - step.t_s) < 5e-4);
