@@ -144,7 +144,7 @@ control::ControllerParams ParamsForRun(const profile::RigProfile& profile, const
 void RunClosedLoop(sim::SimRig& rig, const control::ControllerParams& params, double duration_s, bool realtime,
                    ReplayResult& r) {
   runtime::RigController controller(params, 0.0);
-  controller.SetHook(o.hook);
+  controller.SetHook(r.options.hook);
   controller.RequestActivate();
   runtime::LoopOptions lo;
   lo.period_s = r.profile.control.period_s;
