@@ -12,3 +12,4 @@ forcebot_test(ingest_e2e_test SOURCES ingest_e2e_test.cpp LIBS forcebot_size_run
 forcebot_test(population_e2e_test SOURCES population_e2e_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(population_e2e_test PRIVATE FORCEBOT_CLI="$<TARGET_FILE:forcebot>")
 add_dependencies(population_e2e_test forcebot)
+forcebot_test(can_rehearsal_e2e_test SOURCES can_rehearsal_e2e_test.cpp LIBS forcebot_replay nlohmann_json::nlohmann_json)

@@ -16,7 +16,6 @@ void VrLink::BeforeStep(double t_s, control::ControllerInput& in, runtime::Cycle
     heartbeat_t_s_ = t_s;
   }
   in.vr_heartbeat_t_s = heartbeat_t_s_;
-  in.vr_stop_request = stop_.exchange(false, std::memory_order_relaxed);  // one cycle: the supervisor latches it
   // Inputs: a bounded number per cycle (the queue holds at most 255; the server's rate limit keeps it short).
   VrInput v;
   for (int n = 0; n < 16 && inputs_.TryPop(v); ++n) {
@@ -43,6 +42,22 @@ void VrLink::BeforeStep(double t_s, control::ControllerInput& in, runtime::Cycle
       swing = f;
   if (swing >= 0 && std::isfinite(step_height_m_[static_cast<std::size_t>(swing)]))
     in.next_step_height_m = step_height_m_[static_cast<std::size_t>(swing)];
+}
+
+void VrLink::Attach(runtime::RigController* controller) noexcept {
+  std::lock_guard<std::mutex> lock(controller_mutex_);
+  controller_ = controller;
+  if (controller_ && stop_pending_) controller_->RequestStop(control::StopCause::kVr);
+  stop_pending_ = stop_pending_ && !controller_;
+}
+
+void VrLink::RequestStop() noexcept {
+  std::lock_guard<std::mutex> lock(controller_mutex_);
+  if (controller_) {
+    controller_->RequestStop(control::StopCause::kVr);
+  } else {
+    stop_pending_ = true;
+  }
 }
 
 void VrLink::AfterStep(double t_s, const runtime::RigReadings& r, const control::ControllerOutput& out) noexcept {
@@ -76,6 +91,7 @@ void VrLink::AfterStep(double t_s, const runtime::RigReadings& r, const control:
   s.travel_x_m = out.travel_x_m;
   s.travel_z_m = out.travel_z_m;
   s.fault = static_cast<std::uint8_t>(out.fault);
+  s.stop_cause = static_cast<std::uint8_t>(out.stop_cause);
   s.mode = static_cast<std::uint8_t>(out.mode);
   s.event_count = event_count_;
   s.events = events_;

@@ -2,7 +2,8 @@
 //   loop -> server: a state snapshot per cycle through a triple buffer (one writer, one reader, wait-free; the
 //                   reader always gets the latest whole snapshot), heel strikes and toe-offs in a ring inside it.
 //   server -> loop: terrain and contact inputs through a bounded single-producer single-consumer queue; the
-//                   heartbeat as a counter and the stop request as a flag (never dropped, never queued).
+//                   heartbeat as a counter (never dropped, never queued). A stop is the controller's own request,
+//                   RigController::RequestStop(StopCause::kVr), made from the server thread (one atomic store).
 // VrLink implements runtime::CycleHook, so it runs inside RigController::Cycle for every backend (sim, can, ...).
 // Rate: BeforeStep / AfterStep once per control cycle: no lock, no allocation, no syscall (the publish stamp is
 // CLOCK_MONOTONIC through the vDSO). The server-side calls run on the server thread only.
@@ -14,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <vector>
 
 #include "control/runtime/rig_controller.hpp"
@@ -102,6 +104,7 @@ struct VrSnapshot {
   std::array<FootSnapshot, 2> feet{};
   double walk_speed_mps = 0, travel_x_m = 0, travel_z_m = 0;
   std::uint8_t fault = 0;       // control::FaultCode of the first latched fault (0 none)
+  std::uint8_t stop_cause = 0;  // control::StopCause of the current stop (0 none)
   std::uint8_t mode = 0;        // control::SupervisorMode
   std::uint64_t event_count = 0;                // events ever published; the last kEventRing are in the ring
   std::array<GaitEvent, kEventRing> events{};   // events[i % kEventRing] is event i
@@ -127,11 +130,14 @@ class VrLink final : public runtime::CycleHook {
   // --- loop side (RigController::Cycle, or a log player) ---
   void BeforeStep(double t_s, control::ControllerInput& in, runtime::CycleRequests& requests) noexcept override;
   void AfterStep(double t_s, const runtime::RigReadings& readings, const control::ControllerOutput& out) noexcept override;
+  // Slow path (RigController::SetHook and its end): the controller a stop goes to.
+  void Attach(runtime::RigController* controller) noexcept override;
 
   // --- server side ---
   bool PushInput(const VrInput& input) noexcept { return inputs_.TryPush(input); }  // false: queue full
   void Heartbeat() noexcept { heartbeats_.fetch_add(1, std::memory_order_relaxed); }
-  void RequestStop() noexcept { stop_.store(true, std::memory_order_relaxed); }
+  // The VR side's stop: the controller's safe stop with cause kVr (before a controller is attached, kept for it).
+  void RequestStop() noexcept;
   // The latest snapshot, if one newer than the last call was published.
   const VrSnapshot* TakeSnapshot() noexcept { return snapshots_.Update() ? &snapshots_.Front() : nullptr; }
 
@@ -142,7 +148,9 @@ class VrLink final : public runtime::CycleHook {
  private:
   SpscQueue<VrInput, 256> inputs_;
   std::atomic<std::uint64_t> heartbeats_{0};
-  std::atomic<bool> stop_{false};
+  std::mutex controller_mutex_;             // Attach vs the server's RequestStop (never taken by the loop)
+  runtime::RigController* controller_ = nullptr;
+  bool stop_pending_ = false;               // a stop before any controller was attached
   TripleBuffer<VrSnapshot> snapshots_;
   // loop-side state
   std::uint64_t heartbeats_seen_ = 0;

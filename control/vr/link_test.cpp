@@ -1,6 +1,7 @@
 // The loop side of the VR link: the triple buffer and the SPSC queue across threads; a RigController cycle with
-// the link attached allocates nothing (this binary counts every operator new); VR link lost and VR stop reach the
-// supervisor as their named causes and latch until a reset; a step height goes to the foot in swing.
+// the link attached allocates nothing (this binary counts every operator new); VR link lost reaches the supervisor as
+// its named fault and latches until a reset; the VR stop is the controller's stop request with cause kVr (named
+// vr_stop in the state message); a step height goes to the foot in swing.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,9 +10,12 @@
 #include <new>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "control/core/supervisor.hpp"
 #include "control/profile/profile_io.hpp"
 #include "control/vr/link.hpp"
+#include "control/vr/protocol.hpp"
 
 static std::atomic<bool> g_armed{false};
 static std::atomic<long> g_allocations{0};
@@ -135,7 +139,7 @@ TEST(VrLink, ACycleWithTheLinkAllocatesNothing) {
   rig.controller.Cycle(rig.t_s, Standing(rig.t_s), rig.commands);
   g_armed = false;
   EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_EQ(rig.controller.output().fault, FaultCode::kVrStop);  // and the cycles did run
+  EXPECT_EQ(rig.controller.output().stop_cause, control::StopCause::kVr);  // and the cycles did run
   EXPECT_GT(rig.link.inputs().size(), 600u);  // every input taken is logged (in preallocated room)
 }
 
@@ -181,19 +185,40 @@ TEST(VrLink, HeartbeatLostStopsWithVrLinkLostFlatGroundAndLatchesUntilReset) {
   EXPECT_EQ(rig.controller.output().mode, SupervisorMode::kActive);
 }
 
-TEST(VrLink, StopIsASafeStopWithCauseVrStop) {
+TEST(VrLink, StopIsTheControllersSafeStopWithCauseVr) {
   Rig rig;
   rig.Run(0.5, 0.1);
+  ASSERT_EQ(rig.controller.output().mode, SupervisorMode::kActive);
   rig.link.RequestStop();
   rig.Run(0.502, 0.1);
-  EXPECT_EQ(rig.controller.output().fault, FaultCode::kVrStop);
-  EXPECT_STREQ(control::FaultName(rig.controller.output().fault), "vr_stop");
+  EXPECT_EQ(rig.controller.output().stop_cause, control::StopCause::kVr);
+  EXPECT_EQ(rig.controller.output().fault, FaultCode::kNone);  // a request, not a fault: nothing latches
+  EXPECT_EQ(rig.controller.output().mode, SupervisorMode::kStopping);
   rig.Run(2.0, 0.1);
   EXPECT_EQ(rig.controller.output().mode, SupervisorMode::kHeld);
   for (const auto& a : rig.commands.axis) {
     EXPECT_EQ(a.velocity_mps, 0.0);
     EXPECT_TRUE(a.enable);  // holds, never drops
   }
+  // The state message names it vr_stop.
+  const VrSnapshot* s = rig.link.TakeSnapshot();
+  ASSERT_NE(s, nullptr);
+  std::uint64_t next_event = s->event_count;
+  EXPECT_EQ(nlohmann::json::parse(EncodeState(*s, &next_event))["fault"], "vr_stop");
+}
+
+TEST(VrLink, AStopBeforeTheControllerIsAttachedStopsItsFirstCycle) {
+  VrLink link;
+  link.RequestStop();
+  runtime::RigController rc(control::ParamsFromProfile(profile::LoadProfileOrThrow(
+                                std::string(FORCEBOT_SOURCE_DIR) + "/data/rig/forcebot.yaml")),
+                            0.0);
+  rc.SetHook(&link);
+  runtime::RigCommands c;
+  rc.Cycle(0.0, runtime::RigReadings{}, c);
+  EXPECT_EQ(rc.last_input().stop_request, control::StopCause::kVr);
+  rc.Cycle(0.001, runtime::RigReadings{}, c);
+  EXPECT_EQ(rc.last_input().stop_request, control::StopCause::kNone);  // one request, taken once
 }
 
 TEST(VrLink, SnapshotCarriesTheCycleAndEveryEventInOrder) {

@@ -186,7 +186,15 @@ std::string EncodeState(const VrSnapshot& s, std::uint64_t* next_event) {
                       {"t_s", e.t_s}});
   }
   *next_event = s.event_count;
+  // The stop's cause: the first latched fault by its name, else a stop request as "<who>_stop" (vr_stop, ...).
   const auto fault = static_cast<control::FaultCode>(s.fault);
+  const auto stop = static_cast<control::StopCause>(s.stop_cause);
+  json cause = nullptr;
+  if (fault != control::FaultCode::kNone) {
+    cause = control::FaultName(fault);
+  } else if (control::IsStopRequest(stop)) {
+    cause = std::string(control::StopCauseName(stop)) + "_stop";
+  }
   json j = {{"type", "state"},
             {"seq", s.seq},
             {"t_s", s.t_s},
@@ -196,7 +204,7 @@ std::string EncodeState(const VrSnapshot& s, std::uint64_t* next_event) {
             {"travel_x_m", s.travel_x_m},
             {"travel_z_m", s.travel_z_m},
             {"mode", control::ModeName(static_cast<control::SupervisorMode>(s.mode))},
-            {"fault", fault == control::FaultCode::kNone ? json(nullptr) : json(control::FaultName(fault))},
+            {"fault", cause},
             {"events", events}};
   return j.dump();
 }

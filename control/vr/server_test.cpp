@@ -109,15 +109,17 @@ struct Server {
 };
 
 // What the loop would take from the link this cycle.
-control::ControllerInput LoopTakes(VrLink& link) {
-  control::ControllerInput in;
-  runtime::CycleRequests req;
-  link.BeforeStep(1.0, in, req);
-  return in;
+// The stop request the controller takes at its next cycle (kNone: none).
+control::StopCause StopTaken(runtime::RigController& rc) {
+  runtime::RigCommands c;
+  rc.Cycle(1.0, runtime::RigReadings{}, c);
+  return rc.last_input().stop_request;
 }
 
 TEST(VrServer, HelloThenTheFirstClientControlsAndTheOthersView) {
+  runtime::RigController rc(control::ParamsFromProfile(Profile()), 0.0);  // outlives the server
   Server s;
+  s.link.Attach(&rc);  // as RigController::SetHook does (without its cycle hook: the stand-in publishes)
   Client a, b;
   a.Connect("127.0.0.1", s.server.port());
   const json ha = a.Read();
@@ -133,14 +135,13 @@ TEST(VrServer, HelloThenTheFirstClientControlsAndTheOthersView) {
   b.Send(R"({"type":"terrain","foot":"right","step_height_m":0.05})");
   EXPECT_NE(b.ReadType("error")["message"].get<std::string>().find("viewer"), std::string::npos);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  control::ControllerInput in = LoopTakes(s.link);
-  EXPECT_FALSE(in.vr_stop_request);
-  // The controller's stop does reach it.
+  EXPECT_EQ(StopTaken(rc), control::StopCause::kNone);
+  // The controller's stop does reach it: the controller's own stop request, cause kVr.
   a.Send(R"({"type":"stop","reason":"test"})");
   a.Send(R"({"type":"ping","id":1,"client_t_ms":5})");
   a.ReadType("pong");  // the stop was handled before the ping
-  in = LoopTakes(s.link);
-  EXPECT_TRUE(in.vr_stop_request);
+  EXPECT_EQ(StopTaken(rc), control::StopCause::kVr);
+  s.link.Attach(nullptr);
 }
 
 TEST(VrServer, BadMessagesGetErrorsAndTheServerStaysUp) {

@@ -37,7 +37,7 @@ TEST(RigUrdf, ParsesWithUrdfdomAndItsLimitsAreTheProfilesWorkspace) {
     EXPECT_NEAR(model->getLink(foot + "_plate")->inertial->mass, p.z.mechanics.moving_mass_kg, 1e-9);
     EXPECT_NEAR(model->getLink(foot + "_x_carriage")->inertial->mass,
                 p.x.mechanics.moving_mass_kg - p.z.mechanics.moving_mass_kg, 1e-9);
-    EXPECT_EQ(model->getJoint(foot + "_z")->parent_link_name, foot + "_x_carriage");
+    EXPECT_EQ(jz->parent_link_name, foot + "_x_carriage");
   }
 }
 

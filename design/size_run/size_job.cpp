@@ -11,6 +11,7 @@
 #include "control/common/stats.hpp"
 #include "control/profile/profile_io.hpp"
 #include "design/gantry/gantry_model.hpp"
+#include "design/gantry/gantry_params_from_profile.hpp"
 #include "design/size_run/sensitivity.hpp"
 #include "design/sizing/sizing_json.hpp"
 
@@ -162,14 +163,7 @@ AxisDemand DemandOf(const FootReplay& r, bool x_axis) {
 }
 
 void ComputeActuatorForces(const profile::RigProfile& rig, double gravity_mps2, FootReplay& right, FootReplay& left) {
-  gantry::GantryParams gp;
-  gp.x_moving_mass_kg = rig.x.mechanics.moving_mass_kg;
-  gp.z_moving_mass_kg = rig.z.mechanics.moving_mass_kg;
-  gp.x_coulomb_N = rig.x.mechanics.coulomb_friction_N;
-  gp.x_viscous_Ns_per_m = rig.x.mechanics.viscous_friction_Ns_per_m;
-  gp.z_coulomb_N = rig.z.mechanics.coulomb_friction_N;
-  gp.z_viscous_Ns_per_m = rig.z.mechanics.viscous_friction_Ns_per_m;
-  gp.gravity_mps2 = gravity_mps2;
+  const gantry::GantryParams gp = gantry::GantryParamsFromProfile(rig, gravity_mps2);
   gantry::GantryModel model(gp);
   for (FootReplay* replay : {&right, &left}) {
     gantry::GantryTrajectory traj{replay->x_m,    replay->z_m,    replay->vx_mps,   replay->vz_mps,
@@ -396,20 +390,25 @@ std::string CandidatesCsv(const SizeResult& r) {
     for (const Candidate& c : a->sweep)
       for (const RuleCheck& chk : c.checks)
         if (std::find(rules.begin(), rules.end(), chk.rule) == rules.end()) rules.push_back(chk.rule);
+  const auto num = [](double v, int decimals) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return std::string(buf);
+  };
   std::ostringstream csv;
   csv << "axis,rank,motor,gearbox,gear_ratio,passes,min_headroom";
   for (const std::string& rule : rules) csv << "," << rule << "_utilisation," << rule << "_passes";
   csv << "\n";
   for (const AxisResult* a : {&r.x, &r.z}) {
     for (const Candidate& c : a->sweep) {
-      csv << a->axis << "," << c.rank << "," << c.motor << "," << c.gearbox << "," << Fmt("%g", c.gear_ratio) << ","
-          << (c.passes ? 1 : 0) << "," << Fmt("%.4f", c.min_margin);
+      csv << a->axis << "," << c.rank << "," << c.motor << "," << c.gearbox << "," << c.gear_ratio << ","
+          << (c.passes ? 1 : 0) << "," << num(c.min_margin, 4);
       for (const std::string& rule : rules) {
         const RuleCheck* chk = nullptr;
         for (const RuleCheck& x : c.checks)
           if (x.rule == rule) chk = &x;
         if (chk) {
-          csv << "," << Fmt("%.4f", chk->utilisation) << "," << (chk->passes ? 1 : 0);
+          csv << "," << num(chk->utilisation, 4) << "," << (chk->passes ? 1 : 0);
         } else {
           csv << ",,";  // no such limit (direct drive has no gearbox rules)
         }

@@ -2,7 +2,8 @@
 # The Unity-ready C# client (tools/vr-client/unity/ForceBotVrClient.cs) against the real server: compiles it with
 # Mono's mcs, starts `forcebot rig --backend sim --vr-listen 127.0.0.1:0` (subject01 at 0.4 m/s), runs
 # ForceBotVrClientTest (latency, rate, motion, a refused terrain, stop -> vr_stop), and checks that the rig's run
-# ended in the safe stop the client asked for (replay.json fault_name vr_stop, exit 3).
+# ended in the safe stop the client asked for (replay.json stop_cause vr: the first stop's cause, whatever latched
+# after it, e.g. vr_link_lost once the client has gone; exit 3).
 # Usage: csharp_e2e.sh FORCEBOT OUT_DIR
 set -euo pipefail
 forcebot="$1"; out="$2"
@@ -19,6 +20,6 @@ ws=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["ws"])' "$o
 mono "$out/ForceBotVrClientTest.exe" "$ws" 3 "$out/csharp_latency.json"
 set +e; wait "$rig"; code=$?; set -e
 trap - EXIT
-fault=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["fault_name"])' "$out/rig/replay.json")
-echo "rig exit $code, fault $fault"
-[ "$code" = 3 ] && [ "$fault" = vr_stop ] || { cat "$out/rig.txt"; exit 1; }
+cause=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["stop_cause"])' "$out/rig/replay.json")
+echo "rig exit $code, stop cause $cause"
+[ "$code" = 3 ] && [ "$cause" = vr ] || { cat "$out/rig.txt"; exit 1; }
