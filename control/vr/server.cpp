@@ -357,6 +357,10 @@ void VrServer::Impl::Accept() {
         beast::error_code ignored;
         socket.close(ignored);
       } else {
+        // Each state goes out when it is written: without TCP_NODELAY, Nagle holds a small write back until the
+        // previous one is acknowledged, and the client's delayed ACK (40 ms on Linux) shows up as the latency tail.
+        beast::error_code ignored;
+        socket.set_option(tcp::no_delay(true), ignored);
         std::make_shared<HttpSession>(std::move(socket), *this)->Run();
       }
     }
