@@ -6,7 +6,8 @@
 // not asserted) and the alignment is sane, and the page's terrain is realised: every landing
 // of a foot happens at the height the page last sent for that foot (replay.json's steps, and log.csv's mid-stance
 // platform height), including landings on the raised tile. Keeps a screenshot and the figures in its output folder.
-// Run by ctest (vr_browser_e2e) with FORCEBOT=path/to/forcebot OUT=folder.
+// Run by ctest (vr_browser_e2e) with FORCEBOT=path/to/forcebot OUT=folder; VR_E2E_SECONDS=S runs the rig for S s
+// of loop time instead of 14 (a longer latency figure, README "Tests and figures").
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
@@ -31,7 +32,10 @@ export async function waitForFile(path, ms) {
   throw new Error(`${path} did not appear in ${ms} ms`);
 }
 
-test('browser client against rig --backend sim', { timeout: 90000 }, async () => {
+const duration = Number(process.env.VR_E2E_SECONDS || 14);  // loop time; the slowed gait cycle is 3.5 s
+
+test('browser client against rig --backend sim', { timeout: 76000 + 1000 * duration }, async () => {
+  assert.ok(duration >= 14, `VR_E2E_SECONDS: ${process.env.VR_E2E_SECONDS} is not a number of seconds >= 14`);
   assert.ok(forcebot && existsSync(forcebot), 'FORCEBOT must name the built forcebot binary');
   rmSync(out, { recursive: true, force: true });
   mkdirSync(out, { recursive: true });
@@ -40,9 +44,8 @@ test('browser client against rig --backend sim', { timeout: 90000 }, async () =>
   const context = await chromium.launchPersistentContext(userDataDir, {
     executablePath: '/usr/bin/chromium', headless: true, args: chromiumArgs, viewport: { width: 960, height: 600 },
   });
-  const duration = 14;
   const rig = spawn(forcebot, ['rig', '--backend', 'sim', '--vr-listen', '127.0.0.1:0', '--time-scale', '2.8',
-    '--cycles', '6', '--duration', String(duration), '--out', out, '--no-report'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    '--cycles', String(Math.max(6, Math.ceil(duration / 3))), '--duration', String(duration), '--out', out, '--no-report'], { stdio: ['ignore', 'pipe', 'pipe'] });
   let rigOut = '';
   rig.stdout.on('data', (d) => { rigOut += d; });
   rig.stderr.on('data', (d) => { rigOut += d; });
@@ -124,6 +127,7 @@ test('browser client against rig --backend sim', { timeout: 90000 }, async () =>
     figures.landings_on_raised_tile = raised;
     figures.states_received = vr.recvMs.length;
     writeFileSync(join(out, 'browser_latency.json'), JSON.stringify(figures, null, 2) + '\n');
+    writeFileSync(join(out, 'browser_latencies_ms.json'), JSON.stringify(vr.recvMs.slice(-lat.length).map((r, i) => [r, lat[i]])) + '\n');
     console.log(`browser: state ${rate.toFixed(1)} Hz; latency median ${figures.latency_ms.median.toFixed(2)} ms, ` +
       `p99 ${figures.latency_ms.p99.toFixed(2)} ms (n ${lat.length}); landings checked ${checked}, raised ${raised}; ` +
       `screenshot ${join(out, 'vr-client.png')}`);
