@@ -54,7 +54,12 @@ struct ReplayOptions {
   enum class Backend { kSim, kCanSim };
   Backend backend = Backend::kSim;
   bool dry_run = false;               // can-sim: start up to Ready to switch on, never enable, never activate
+  const std::atomic<bool>* stop = nullptr;  // polled every cycle: true -> the safe stop, the run ends once held
   double transition_window_s = 0.05;
+  // Whose controller ran: "profile" (the profile's own gains and laws) or "paper" (WithPaperController,
+  // paper_controller.hpp); with controller_note, e.g. why a paper run was let through the stability check.
+  std::string controller = "profile";
+  std::string controller_note;
   std::uint64_t seed = 1;
   std::string out_dir = "out/replay";
   runtime::CycleHook* hook = nullptr; // called in every controller cycle (the VR link, --vr-listen); not owned
@@ -66,6 +71,11 @@ struct ReplayTrial {
   double walking_speed_mps = 0;
   double subject_mass_kg = 0;
 };
+
+// A commanded walking speed (--walk-speed, 0: not given) must match the speed the virtual user walks at, the
+// trial's speed / time scale, within max(kSpeedToleranceMinMps, kSpeedToleranceFraction of it); else InputError.
+constexpr double kSpeedToleranceFraction = 0.10, kSpeedToleranceMinMps = 0.03;
+void CheckCommandedSpeed(double commanded_mps, double trial_speed_mps, double time_scale);
 
 struct ReplayResult {
   ReplayOptions options;

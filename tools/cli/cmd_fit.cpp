@@ -15,6 +15,7 @@
 #include "reports/pages/fit_report.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/trial_flags.hpp"
+#include "tools/output/output_dir.hpp"
 
 namespace forcebot::cli {
 
@@ -30,12 +31,16 @@ struct FitFlags {
   bool verify = true;
   double oscillation_rms_max_N = fit::ClosedLoopCheckOptions{}.oscillation_rms_max_N;
   bool report = true;
+  const output::OutputDir* txn = nullptr;  // --out's transaction (out is its work folder)
 };
 
-void PrintOutput(const fit::FitOutput& o) {
+// A path under the work folder as it is named once the run is committed.
+std::string Shown(const FitFlags& f, const std::string& path) { return f.txn ? f.txn->Final(path) : path; }
+
+void PrintOutput(const fit::FitOutput& o, const FitFlags& f) {
   if (!o.profile_note.empty()) std::cout << "  profile: " << o.profile_note << "\n";
   for (const auto& c : o.profile_changes) std::cout << "  changed " << c << "\n";
-  for (const auto& p : o.written) std::cout << "  wrote " << p << "\n";
+  for (const auto& p : o.written) std::cout << "  wrote " << Shown(f, p) << "\n";
 }
 
 int RunFitPlant(const FitFlags& f) {
@@ -47,8 +52,8 @@ int RunFitPlant(const FitFlags& f) {
     std::cout << "  " << a.axis << ": " << a.message << "\n";
     any |= a.identifiable;
   }
-  PrintOutput(r.output);
-  if (f.report) std::cout << "  report: " << report_jobs::WriteFitPlantReport(r, f.out).front() << "\n";
+  PrintOutput(r.output, f);
+  if (f.report) std::cout << "  report: " << Shown(f, report_jobs::WriteFitPlantReport(r, f.out).front()) << "\n";
   return any ? 0 : 3;
 }
 
@@ -56,7 +61,7 @@ int RunFitUserMass(const FitFlags& f) {
   if (f.log.empty()) throw InputError("fit user-mass: --log LOG.csv is required");
   const fit::UserMassReport r = fit::FitUserMassToDir(f.log, f.out, {}, f.profile);
   std::cout << "forcebot fit user-mass: " << f.log << ": " << r.fit.mass_kg << " kg\n";
-  PrintOutput(r.output);
+  PrintOutput(r.output, f);
   return 0;
 }
 
@@ -96,11 +101,12 @@ int RunFitAdmittance(const FitFlags& f) {
     if (!axis->transition.message.empty())
       std::cout << "  " << axis->axis << " transitions: " << axis->transition.message << "\n";
   }
-  PrintOutput(r.fit.output);
+  PrintOutput(r.fit.output, f);
   if (r.check) PrintClosedLoopCheck(*r.check);
   if (f.report)
     std::cout << "  report: "
-              << report_jobs::WriteFitAdmittanceReport(r.fit, r.check ? &*r.check : nullptr, f.out).front() << "\n";
+              << Shown(f, report_jobs::WriteFitAdmittanceReport(r.fit, r.check ? &*r.check : nullptr, f.out).front())
+              << "\n";
   return r.ok() ? 0 : 3;
 }
 
@@ -124,7 +130,7 @@ void RegisterFit(CLI::App& app, Registry& registry) {
   AddTrialFlags(adm, flags->trial);
   adm->add_option("--time-scale", flags->time_scale, "slow the trial K times (2.8: subject01 at 0.4 m/s)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(bounds::TimeScale());
   adm->add_flag("!--no-verify", flags->verify, "skip the closed-loop replays");
   adm->add_option("--oscillation-rms-max", flags->oscillation_rms_max_N,
                   "closed-loop check: swing force RMS above its 100 ms moving average that counts as sustained "
@@ -138,10 +144,25 @@ void RegisterFit(CLI::App& app, Registry& registry) {
   mass->add_option("--profile", flags->profile, "base profile to update (default: the log's log.json)");
   mass->add_option("--out", flags->out, "output folder")->capture_default_str();
   registry.Add("fit", [flags, plant, adm, mass] {
-    if (plant->parsed()) return RunFitPlant(*flags);
-    if (mass->parsed()) return RunFitUserMass(*flags);
-    (void)adm;  // the trial (default: the shipped subject01) is the swing reference and the closed-loop walk
-    return RunFitAdmittance(*flags);
+    // --out's transaction: the fit writes into a work folder (with the earlier fit.json carried over, as fits
+    // merge), committed in place when the fit has run.
+    output::OutputDir out(flags->out);
+    out.CarryOver("fit.json");
+    FitFlags f = *flags;
+    f.out = out.Path();
+    f.txn = &out;
+    for (const auto& in : {f.log, f.profile, f.trial.options.markers_path, f.trial.options.grf_path}) out.AddInput(in);
+    int rc = 0;
+    if (plant->parsed()) {
+      rc = RunFitPlant(f);
+    } else if (mass->parsed()) {
+      rc = RunFitUserMass(f);
+    } else {
+      (void)adm;  // the trial (default: the shipped subject01) is the swing reference and the closed-loop walk
+      rc = RunFitAdmittance(f);
+    }
+    out.Commit();
+    return rc;
   });
 }
 

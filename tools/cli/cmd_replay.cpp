@@ -11,11 +11,15 @@
 #include "control/common/input_error.hpp"
 #include "control/profile/profile_io.hpp"
 #include "control/runtime/loop.hpp"
+#include "control/runtime/stop_signal.hpp"
+#include "design/replay/paper_controller.hpp"
 #include "design/replay/replay_job.hpp"
 #include "reports/draw/progress.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/profile_checks.hpp"
 #include "tools/cli/rig_can.hpp"
 #include "tools/cli/trial_flags.hpp"
+#include "tools/output/output_dir.hpp"
 #include "reports/pages/replay_report.hpp"
 #include "tools/cli/vr_session.hpp"
 
@@ -35,6 +39,7 @@ struct ReplayFlags {
   std::uint64_t seed = 1;
   std::string out = "out/replay";
   std::string backend = "sim";
+  std::string controller = "profile";
   bool no_report = false;
   VrFlags vr;                 // rig only: --vr-listen
 };
@@ -48,17 +53,35 @@ void AddReplayFlags(CLI::App* cmd, ReplayFlags& f) {
   cmd->add_option("--speed-mode", f.speed_mode, "fixed | dynamic (default: the profile's walking.speed_mode)")
       ->check(CLI::IsMember({"fixed", "dynamic"}));
   cmd->add_option("--walk-speed", f.walk_speed_mps,
-                  "fixed walking speed [m/s] (default: the trial's speed / time scale)");
+                  "fixed walking speed [m/s] (default: the trial's speed / time scale)")
+      ->check(bounds::WalkingSpeed());
   cmd->add_option("--time-scale", f.time_scale, "slow the trial down K times (2.8: subject01 at 0.4 m/s)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(bounds::TimeScale());
   cmd->add_option("--cycles", f.cycles, "walk the trial's first whole gait cycle this many times (steady walking)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
-  cmd->add_option("--duration", f.duration_s, "loop time to run [s] (default: the slowed trial's length)");
-  cmd->add_option("--seed", f.seed, "sensor-noise seed")->capture_default_str();
+  cmd->add_option("--duration", f.duration_s, "loop time to run [s] (default: the slowed trial's length)")
+      ->check(bounds::Duration());
+  cmd->add_option("--seed", f.seed, "sensor-noise seed")->capture_default_str()->check(bounds::Seed());
   cmd->add_option("--out", f.out, "output folder")->capture_default_str();
   cmd->add_flag("--no-report", f.no_report, "skip the report page (report.html, report.md and its PNGs)");
+}
+
+// The profile the run drives, with the paper's controller when asked (replay only). The profile's own gains must
+// keep the loop stable for its whole user box (else exit 2, before anything runs); the paper's are run as they
+// are, to compare against, and the instability (if any) is a warning in the terminal and in replay.json.
+profile::RigProfile ProfileForRun(const ReplayFlags& f, replay::ReplayOptions& o) {
+  profile::RigProfile p = profile::LoadProfileOrThrow(f.profile);
+  o.controller = f.controller;
+  if (f.controller != "paper") {
+    CheckAdmittanceStable(p, f.profile);
+    return p;
+  }
+  p = replay::WithPaperController(p);
+  o.controller_note = AdmittanceInstability(p, f.profile + " (with the paper's controller)");
+  if (!o.controller_note.empty()) std::cerr << "forcebot replay: warning: " << o.controller_note << "\n";
+  return p;
 }
 
 replay::ReplayOptions Resolve(const ReplayFlags& f, bool realtime, bool dry_run) {
@@ -123,13 +146,18 @@ int RunReplayCommand(const ReplayFlags& f, bool realtime, bool dry_run = false) 
   if (realtime) {
     for (const auto& w : runtime::SetupRealtime(80)) std::cerr << "forcebot rig: warning: " << w << "\n";
   }
+  // rig: live (its log is streamed in place, readable after a crash); replay: a work folder swapped in at the end.
+  output::OutputDir out(f.out, realtime ? output::OutputDir::Mode::kLive : output::OutputDir::Mode::kBatch);
+  replay::ReplayOptions options = Resolve(f, realtime, dry_run);
+  const profile::RigProfile profile = ProfileForRun(f, options);
+  options.out_dir = out.Path();
+  if (realtime) options.stop = runtime::InstallStopSignalHandlers();  // SIGINT / SIGTERM: safe stop, then outputs
+  for (const auto& in : {options.trial.markers_path, options.trial.grf_path, f.profile}) out.AddInput(in);
   reports::Progress progress(realtime ? "forcebot rig" : "forcebot replay",
                              1 + (f.no_report ? 0 : report_jobs::kReplayReportSteps));
-  VrSession vr(f.vr, f.vr.listen.empty() ? profile::RigProfile{} : profile::LoadProfileOrThrow(f.profile), f.out,
-               "forcebot rig");
-  replay::ReplayOptions options = Resolve(f, realtime, dry_run);
+  VrSession vr(f.vr, profile, out.Path(), "forcebot rig");
   options.hook = vr.hook();
-  const replay::ReplayResult r = replay::RunReplay(options);
+  const replay::ReplayResult r = replay::RunReplay(profile, options);
   progress.Advance();
   auto written = replay::WriteReplayOutputs(r);
   for (const auto& p : vr.Finish()) written.push_back(p);
@@ -141,12 +169,13 @@ int RunReplayCommand(const ReplayFlags& f, bool realtime, bool dry_run = false) 
     written.insert(written.end(), pages.begin(), pages.begin() + 2);  // report.html, report.md (PNGs beside)
     report_path = pages.front();
   }
+  out.Commit();
   progress.Finish();
   const std::string command = realtime ? "rig --backend " + f.backend : std::string("replay");
   PrintReplay(r, command.c_str());
   const bool shutdown_ok = !r.can_report || PrintCanRehearsal(*r.can_report);
-  for (const auto& p : written) std::cout << "  wrote " << p << "\n";
-  if (!report_path.empty()) std::cout << "  report: " << report_path << "\n";
+  for (const auto& p : written) std::cout << "  wrote " << out.Final(p) << "\n";
+  if (!report_path.empty()) std::cout << "  report: " << out.Final(report_path) << "\n";
   return r.metrics.safe_stops == 0 && r.metrics.limit_violations == 0 && shutdown_ok ? 0 : 3;
 }
 
@@ -158,6 +187,11 @@ void RegisterReplay(CLI::App& app, Registry& registry) {
       "replay", "Closed-loop mocap replay: the real controller at 1 kHz against the simulated rig whose virtual user "
                 "walks a trial, as fast as the machine allows (exit 3 on a safe stop or a limit violation)");
   AddReplayFlags(cmd, *flags);
+  cmd->add_option("--controller", flags->controller,
+                  "profile (the profile's gains and laws) | paper (the paper's: 8 kg / 4 N·s/m, forward Euler, pull-only "
+                  "toe-off, no push-off assist, no feed-forward)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"profile", "paper"}));
   registry.Add("replay", [flags] { return RunReplayCommand(*flags, false); });
 
   auto rig_flags = std::make_shared<ReplayFlags>();
