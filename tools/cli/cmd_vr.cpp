@@ -1,18 +1,19 @@
 // `forcebot urdf` (the rig as URDF, from a profile) and `forcebot vr-play` (a recorded rig log streamed over the VR
 // link in real time, for review in the browser client or Unity; every client is a viewer).
 #include <chrono>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <thread>
 
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 #include "control/profile/profile_io.hpp"
 #include "control/runtime/rig_log.hpp"
 #include "control/vr/urdf.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/trial_flags.hpp"
 #include "tools/cli/vr_session.hpp"
+#include "tools/output/output_dir.hpp"
 
 namespace forcebot::cli {
 
@@ -25,10 +26,7 @@ struct UrdfFlags {
 
 int RunUrdf(const UrdfFlags& f) {
   const profile::RigProfile prof = profile::LoadProfileOrThrow(f.profile);
-  const std::string urdf = vr::RigUrdf(prof);
-  std::ofstream out(f.out);
-  if (!out) throw InputError("--out " + f.out + ": cannot write");
-  out << urdf;
+  WriteFileChecked(f.out, vr::RigUrdf(prof));
   std::cout << "forcebot urdf: " << prof.name << ": joints right_x/left_x [" << prof.x.limits.min_m << ", "
             << prof.x.limits.max_m << "] m, right_z/left_z [" << prof.z.limits.min_m << ", " << prof.z.limits.max_m
             << "] m\n  wrote " << f.out << "\n";
@@ -78,7 +76,11 @@ int RunVrPlay(const PlayFlags& f) {
   ro.required.assign(runtime::kRigLogColumns, runtime::kRigLogColumns + runtime::kRigLogNumColumns);
   const runtime::RigLogTable t = runtime::ReadRigLogCsv(f.log, ro);
   const profile::RigProfile prof = profile::LoadProfileOrThrow(f.profile);
-  VrSession vr(f.vr, prof, f.out, "forcebot vr-play", /*read_only=*/true);
+  // Live, as the rig's: vr.json (the port) is read by the clients while the log plays.
+  output::OutputDir dir(f.out, output::OutputDir::Mode::kLive);
+  dir.AddInput(f.log);
+  dir.AddInput(f.profile);
+  VrSession vr(f.vr, prof, dir.Path(), "forcebot vr-play", /*read_only=*/true);
   std::cout << "forcebot vr-play: " << f.log << ": " << t.rows << " rows, " << t.Column("t_s").back() << " s at "
             << f.speed << "x" << std::endl;
   const auto start = std::chrono::steady_clock::now();
@@ -90,7 +92,8 @@ int RunVrPlay(const PlayFlags& f) {
     std::this_thread::sleep_until(start + std::chrono::duration<double>((r.t_s - t0) / f.speed));
     vr.link()->AfterStep(r.t_s, r, out);
   }
-  for (const auto& p : vr.Finish()) std::cout << "  wrote " << p << "\n";
+  vr.Finish();
+  for (const auto& p : dir.Commit()) std::cout << "  wrote " << p << "\n";
   return 0;
 }
 

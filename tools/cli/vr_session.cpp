@@ -4,13 +4,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "control/common/input_error.hpp"
+#include "control/common/write_error.hpp"
 #include "control/vr/urdf.hpp"
 #include "tools/cli/trial_flags.hpp"
 
@@ -72,10 +72,7 @@ void VrSession::WriteJson(bool final_counts) {
                    {"queue_full", s.queue_full},     {"too_big", s.too_big},
                    {"inputs_logged", link_->inputs().size()}, {"inputs_dropped", link_->inputs_dropped()}};
   }
-  const std::string path = out_dir_ + "/vr.json";
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot write");
-  out << j.dump(2) << "\n";
+  WriteFileChecked(out_dir_ + "/vr.json", j.dump(2) + "\n");
 }
 
 std::vector<std::string> VrSession::Finish() {
@@ -83,17 +80,17 @@ std::vector<std::string> VrSession::Finish() {
   server_->Stop();
   WriteJson(true);
   const std::string csv = out_dir_ + "/vr_inputs.csv";
-  std::FILE* f = std::fopen(csv.c_str(), "w");
-  if (!f) throw InputError(csv + ": cannot write");
-  std::fprintf(f, "t_s,kind,foot,value,vr_t_s,vr_contact,rig_stance\n");
+  std::string text = "t_s,kind,foot,value,vr_t_s,vr_contact,rig_stance\n";
+  char line[160];
   for (const auto& c : link_->inputs()) {
     const char* kind = c.kind == vr::InputKind::kStepHeight ? "step_height_m"
                        : c.kind == vr::InputKind::kSlope    ? "slope_deg"
                                                             : "contact";
-    std::fprintf(f, "%.3f,%s,%s,%.4f,%.3f,%d,%d\n", c.t_s, kind, c.foot == 0 ? "right" : "left", c.value, c.vr_t_s,
-                 c.vr_contact ? 1 : 0, c.rig_stance ? 1 : 0);
+    std::snprintf(line, sizeof line, "%.3f,%s,%s,%.4f,%.3f,%d,%d\n", c.t_s, kind, c.foot == 0 ? "right" : "left",
+                  c.value, c.vr_t_s, c.vr_contact ? 1 : 0, c.rig_stance ? 1 : 0);
+    text += line;
   }
-  std::fclose(f);
+  WriteFileChecked(csv, text);
   return {out_dir_ + "/vr.json", csv};
 }
 

@@ -64,6 +64,7 @@ test('browser client against rig --backend sim', { timeout: 76000 + 1000 * durat
     const moved = await page.evaluate(() => window.vr.xMax.map((x, i) => x - window.vr.xMin[i]));
     assert.ok(moved[0] > 0.2 && moved[1] > 0.2, `platforms moved ${moved.map((m) => m.toFixed(3))} m in x`);
     const code = await rigExit;
+    writeFileSync(join(out, 'rig.txt'), rigOut);
     assert.equal(code, 0, `rig exit ${code}:\n${rigOut}`);
     const vr = await page.evaluate(() => { const { latencies, ...rest } = window.vr; return { ...rest, latenciesMs: latencies() }; });
     // The state rate: states received by the browser's link over its whole run (its receipt clock).
@@ -134,6 +135,49 @@ test('browser client against rig --backend sim', { timeout: 76000 + 1000 * durat
   } finally {
     await context.close();
     if (rig.exitCode === null) rig.kill('SIGTERM');
+    rmSync(userDataDir, { recursive: true, force: true });
+  }
+});
+
+// vr-play: the log the test above recorded, streamed back over the link for review. The page is a viewer: the
+// platforms move as recorded, its STOP is refused with an error naming the role, and the run ends cleanly with
+// its --out folder committed (manifest.json complete).
+test('vr-play streams a recorded rig log to a viewer', { timeout: 60000 }, async () => {
+  const log = join(out, 'log.csv');
+  assert.ok(existsSync(log), `${log}: the rig test's log is needed`);
+  const playOut = join(out, 'vr-play');
+  const userDataDir = mkdtempSync(join(tmpdir(), 'vr-chromium-'));
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: '/usr/bin/chromium', headless: true, args: chromiumArgs, viewport: { width: 640, height: 400 },
+  });
+  const play = spawn(forcebot, ['vr-play', '--log', log, '--vr-listen', '127.0.0.1:0', '--speed', '2', '--out', playOut],
+    { stdio: ['ignore', 'pipe', 'pipe'] });
+  let playOutText = '';
+  play.stdout.on('data', (d) => { playOutText += d; });
+  play.stderr.on('data', (d) => { playOutText += d; });
+  const playExit = new Promise((resolve) => play.on('exit', (code) => resolve(code)));
+  try {
+    const info = await waitForFile(join(playOut, 'vr.json'), 20000);
+    const page = context.pages()[0] || await context.newPage();
+    await page.goto(info.page);
+    await page.waitForFunction(() => window.vr && window.vr.states > 10, null, { timeout: 10000 });
+    assert.equal(await page.evaluate(() => window.vr.hello.role), 'viewer');
+    await sleep(2000);
+    const moved = await page.evaluate(() => window.vr.xMax.map((x, i) => x - window.vr.xMin[i]));
+    assert.ok(moved[0] > 0.1 && moved[1] > 0.1, `platforms moved ${moved.map((m) => m.toFixed(3))} m in x`);
+    await page.click('#stop');
+    await page.waitForFunction(() => window.vr.received.error.length > 0, null, { timeout: 5000 });
+    const err = await page.evaluate(() => window.vr.received.error[0].message);
+    assert.match(err, /viewer/, `the viewer's stop: ${err}`);
+    const code = await playExit;
+    assert.equal(code, 0, `vr-play exit ${code}:\n${playOutText}`);
+    const manifest = JSON.parse(readFileSync(join(playOut, 'manifest.json'), 'utf8'));
+    assert.equal(manifest.status, 'complete');
+    const counts = JSON.parse(readFileSync(join(playOut, 'vr.json'), 'utf8')).counts;
+    assert.equal(counts.inputs_to_loop, 0, 'nothing a viewer sends reaches the loop');
+  } finally {
+    await context.close();
+    if (play.exitCode === null) play.kill('SIGTERM');
     rmSync(userDataDir, { recursive: true, force: true });
   }
 });
