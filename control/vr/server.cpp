@@ -65,6 +65,7 @@ struct VrServer::Impl {
   int tcp_open = 0;
   std::uint64_t next_event = 0;
   std::chrono::steady_clock::time_point next_tick;
+  std::chrono::steady_clock::time_point look_until{};  // a tick that found no new state looks again until then
   // Declared after what the sessions touch: the io_context's destructor destroys the pending handlers and with
   // them the sessions, whose destructors update tcp_open and controller. The acceptor and timer go before it.
   net::io_context ioc{1};
@@ -79,6 +80,7 @@ struct VrServer::Impl {
   }
   void Accept();
   void Tick();
+  void SendAt(std::chrono::steady_clock::time_point at);
 };
 
 namespace {
@@ -372,13 +374,28 @@ void VrServer::Impl::Tick() {
   const auto period = std::chrono::microseconds(static_cast<long>(1e6 / opt.rate_hz));
   next_tick += period;
   const auto now = std::chrono::steady_clock::now();
-  // Late ticks fire at once (each sends the newest state, so the rate holds on a busy machine); more than ten
-  // periods late, the schedule restarts from now instead of bursting.
+  // Late ticks fire at once, so that the rate holds on a busy machine; more than ten periods late, the schedule
+  // restarts from now instead of bursting.
   if (next_tick + 10 * period < now) next_tick = now;
-  tick.expires_at(next_tick);
+  SendAt(next_tick);
+}
+
+// A tick sends the newest state. A tick that finds none newer than the last one sent (a catch-up tick right after a
+// late one, before the loop's next cycle) looks again every 0.5 ms for up to half a period, so that it sends the
+// loop's next state instead of nothing; with no loop running it gives up and waits for the next tick.
+void VrServer::Impl::SendAt(std::chrono::steady_clock::time_point at) {
+  tick.expires_at(at);
   tick.async_wait([this](beast::error_code ec) {
     if (ec) return;
-    if (const VrSnapshot* snap = link.TakeSnapshot()) {
+    const VrSnapshot* snap = link.TakeSnapshot();
+    if (!snap) {
+      const auto now = std::chrono::steady_clock::now();
+      if (look_until == std::chrono::steady_clock::time_point{})
+        look_until = now + std::chrono::microseconds(static_cast<long>(0.5e6 / opt.rate_hz));
+      if (now < look_until) return SendAt(now + std::chrono::microseconds(500));
+    }
+    look_until = {};
+    if (snap) {
       auto msg = std::make_shared<const std::string>(EncodeState(*snap, &next_event));
       for (const auto& w : sessions)
         if (auto sp = w.lock()) {
