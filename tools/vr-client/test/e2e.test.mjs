@@ -15,22 +15,11 @@ import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+import { chromiumArgs, quantile, sleep, waitForFile } from './browser.mjs';
 import { loadSchemas } from './schemas.mjs';
 
 const forcebot = process.env.FORCEBOT;
 const out = process.env.OUT || mkdtempSync(join(tmpdir(), 'vr-e2e-'));
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-const quantile = (xs, q) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(q * s.length))]; };
-
-export const chromiumArgs = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader'];
-
-export async function waitForFile(path, ms) {
-  for (const end = Date.now() + ms; Date.now() < end; await sleep(50)) if (existsSync(path)) {
-    try { return JSON.parse(readFileSync(path, 'utf8')); } catch { /* being written */ }
-  }
-  throw new Error(`${path} did not appear in ${ms} ms`);
-}
 
 const duration = Number(process.env.VR_E2E_SECONDS || 14);  // loop time; the slowed gait cycle is 3.5 s
 
