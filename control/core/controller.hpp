@@ -58,6 +58,8 @@ struct ControllerInput {
   StopCause stop_request = StopCause::kNone;  // a stop request (operator, signal, end of run, VR)
   // Optional (VR): height above terrain.ground_z_m of the next step landed; NaN: from the terrain table.
   double next_step_height_m = std::numeric_limits<double>::quiet_NaN();
+  // Optional (VR): the loop time of the VR side's last heartbeat (NaN: no VR side). Its stop is stop_request kVr.
+  double vr_heartbeat_t_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct FootOutput {

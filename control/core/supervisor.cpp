@@ -24,6 +24,7 @@ const char* FaultName(FaultCode code) noexcept {
     case FaultCode::kBadTime: return "bad_time";
     case FaultCode::kIoFault: return "io_fault";
     case FaultCode::kSensorFault: return "sensor_fault";
+    case FaultCode::kVrLinkLost: return "vr_link_lost";
   }
   return "unknown";
 }
@@ -86,6 +87,9 @@ FaultMask CheckFaults(const SupervisorParams& p, const SupervisorState& s, const
   // Lost when age > missed * period; written so that a NaN heartbeat time (none yet) is lost too.
   if (time_ok && !(t - in.estop_heartbeat_t_s <= p.estop_missed_periods * p.estop_heartbeat_period_s)) {
     m |= FaultBit(FaultCode::kEstopHeartbeatLost);
+  }
+  if (time_ok && std::isfinite(in.vr_heartbeat_t_s) && t - in.vr_heartbeat_t_s > p.vr_heartbeat_timeout_s) {
+    m |= FaultBit(FaultCode::kVrLinkLost);
   }
   for (const SupervisorSensorInput& sen : in.sensor) {
     if (!std::isfinite(sen.force_x_N) || !std::isfinite(sen.force_z_N)) {

@@ -27,6 +27,7 @@
 //   time not finite or going backward                      -> kBadTime
 //   the backend reports an I/O fault (bus off, node lost)   -> kIoFault   (the backend's cause named)
 //   a force sensor reports a fault (e.g. an ATI status bit) -> kSensorFault (the sensor's cause named)
+//   a VR heartbeat seen, then none for vr_heartbeat_timeout_s -> kVrLinkLost   (NaN heartbeat time: no VR side)
 // A stop request (operator, signal, end of run, VR) makes the same safe stop without a fault: stop_cause names
 // the request, nothing is latched, and a reset from held is accepted at once.
 // A fault starts a SAFE STOP: every axis ramps its command to rest at stop_decel_mps2, then holds (velocity 0,
@@ -37,6 +38,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "control/common/health.hpp"
 #include "control/core/types.hpp"
@@ -60,8 +62,9 @@ enum class FaultCode : std::uint8_t {
   kBadTime = 13,
   kIoFault = 14,
   kSensorFault = 15,
+  kVrLinkLost = 16,
 };
-constexpr int kNumFaultCodes = 16;
+constexpr int kNumFaultCodes = 17;
 
 // "none", "estop_pressed", ... (for logs); "unknown" for a value outside the enum.
 const char* FaultName(FaultCode code) noexcept;
@@ -114,6 +117,7 @@ struct SupervisorParams {
   double sensor_timeout_s = 0.005;
   double sensor_max_force_N = 2000.0;
   double command_timeout_s = 0.01;
+  double vr_heartbeat_timeout_s = 0.3; // VR link lost after this long without a heartbeat (once one was seen)
   double hard_limit_tolerance_m = 0.005;
   double rest_speed_mps = 0.02;        // stopping -> held: commands 0 and every |v| below this ...
   double settle_timeout_s = 0.5;       // ... or commands 0 for this long
@@ -143,6 +147,7 @@ struct SupervisorInput {
   double estop_heartbeat_t_s = 0.0;  // time of the last heartbeat (NaN: none yet)
   bool estop_pressed = false;
   Health io;                         // the hardware backend's own I/O (bus, nodes, protocol)
+  double vr_heartbeat_t_s = std::numeric_limits<double>::quiet_NaN();  // last VR heartbeat (NaN: no VR side)
   bool activate_request = false;
   bool reset_request = false;
   StopCause stop_request = StopCause::kNone;  // a request (IsStopRequest) makes a safe stop

@@ -269,6 +269,8 @@ void VisitProfile(V& v, RigProfile& p) {
     v.Num("sensor_timeout_s", s.sensor_timeout_s, PositiveAtMost(1.0), Need::kOptional);
     v.Num("sensor_max_force_N", s.sensor_max_force_N, Positive(), Need::kOptional);
     v.Num("command_timeout_s", s.command_timeout_s, PositiveAtMost(1.0), Need::kOptional);
+    // A compliant VR side beats at 10 Hz or faster: the timeout is at least one of its periods, at most 1 s blind.
+    v.Num("vr_heartbeat_timeout_s", s.vr_heartbeat_timeout_s, Between(0.1, 1.0), Need::kOptional);
   });
   v.Section("sensor", Need::kOptional, "force sensor + rubber layer, for the simulated rig", [&] {
     SensorModel& s = p.sensor;

@@ -214,6 +214,7 @@ void RunClosedLoop(runtime::RigBackend& backend, sim::SimRig& rig, const control
                    double duration_s, bool activate, bool end_of_run, ReplayResult& r, EndOfRun& end) {
   const ReplayOptions& o = r.options;  // out_dir (the streamed log) and the stop request (SIGINT / SIGTERM)
   runtime::RigController controller(params, 0.0);
+  controller.SetHook(r.options.hook);
   if (activate) controller.RequestActivate();
   runtime::LoopOptions lo;
   lo.period_s = r.profile.control.period_s;

@@ -16,6 +16,7 @@
 #include "control/core/supervisor.hpp"
 #include "control/profile/rig_profile.hpp"
 #include "control/runtime/loop.hpp"
+#include "control/runtime/rig_controller.hpp"
 #include "control/runtime/rig_log.hpp"
 #include "design/mocap/trial.hpp"
 #include "design/replay/replay_metrics.hpp"
@@ -66,6 +67,7 @@ struct ReplayOptions {
   std::string controller_note;
   std::uint64_t seed = 1;
   std::string out_dir = "out/replay";
+  runtime::CycleHook* hook = nullptr; // called in every controller cycle (the VR link, --vr-listen); not owned
 };
 
 // The trial as the replay read it (replay.json `trial`).

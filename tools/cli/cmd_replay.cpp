@@ -21,6 +21,7 @@
 #include "tools/cli/trial_flags.hpp"
 #include "tools/output/output_dir.hpp"
 #include "reports/pages/replay_report.hpp"
+#include "tools/cli/vr_session.hpp"
 
 namespace forcebot::cli {
 
@@ -41,6 +42,7 @@ struct ReplayFlags {
   std::string backend = "sim";
   std::string controller = "profile";
   bool no_report = false;
+  VrFlags vr;                 // rig only: --vr-listen
 };
 
 void AddReplayFlags(CLI::App* cmd, ReplayFlags& f) {
@@ -161,9 +163,12 @@ int RunReplayCommand(const ReplayFlags& f, bool realtime, bool dry_run = false) 
   for (const auto& in : {options.trial.markers_path, options.trial.grf_path, f.profile}) out.AddInput(in);
   reports::Progress progress(realtime ? "forcebot rig" : "forcebot replay",
                              1 + (f.no_report ? 0 : report_jobs::kReplayReportSteps));
+  VrSession vr(f.vr, profile, out.Path(), "forcebot rig");
+  options.hook = vr.hook();
   const replay::ReplayResult r = replay::RunReplay(profile, options);
   progress.Advance();
   auto written = replay::WriteReplayOutputs(r);
+  for (const auto& p : vr.Finish()) written.push_back(p);
   std::string report_path;
   if (!f.no_report) {
     report_jobs::ReportOptions ro;
@@ -210,6 +215,7 @@ void RegisterReplay(CLI::App& app, Registry& registry) {
   rig->add_flag("--dry-run", *dry_run,
                 "can, can-sim: everything but enabling the drives (interfaces, nodes, configuration, tare); the trial "
                 "flags are ignored with --backend can");
+  AddVrFlags(rig, rig_flags->vr);
   rig_flags->out = "out/rig";
   registry.Add("rig", [rig_flags, dry_run] {
     if (rig_flags->backend == "can") {
@@ -218,6 +224,7 @@ void RegisterReplay(CLI::App& app, Registry& registry) {
       o.duration_s = rig_flags->duration_s;
       o.dry_run = *dry_run;
       o.out_dir = rig_flags->out;
+      o.vr = rig_flags->vr;
       return RunRigCan(o);
     }
     return RunReplayCommand(*rig_flags, true, *dry_run);

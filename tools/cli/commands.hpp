@@ -27,6 +27,7 @@ void RegisterReplay(CLI::App& app, Registry& registry);
 void RegisterFit(CLI::App& app, Registry& registry);
 void RegisterRender(CLI::App& app, Registry& registry);
 void RegisterCan(CLI::App& app, Registry& registry);
+void RegisterVr(CLI::App& app, Registry& registry);
 void RegisterValidate(CLI::App& app, Registry& registry);
 
 inline void RegisterAll(CLI::App& app, Registry& registry) {
@@ -35,6 +36,7 @@ inline void RegisterAll(CLI::App& app, Registry& registry) {
   RegisterFit(app, registry);
   RegisterRender(app, registry);
   RegisterCan(app, registry);
+  RegisterVr(app, registry);
   RegisterValidate(app, registry);
 }
 

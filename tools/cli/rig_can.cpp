@@ -125,6 +125,8 @@ int RunRigCan(const RigCanOptions& o) {
 
   // 4. The loop, ended by the supervisor's safe stop (duration, signal or fault), then the ordered shutdown.
   runtime::RigController controller(params, 0.0);
+  VrSession vr(o.vr, prof, out.Path(), who);
+  controller.SetHook(vr.hook());
   can::CanSessionOptions so;
   so.period_s = prof.control.period_s;
   so.duration_s = o.duration_s > 0 ? o.duration_s : 1e9;
@@ -140,6 +142,7 @@ int RunRigCan(const RigCanOptions& o) {
 
   log.FinishStream();
   runtime::WriteRigLogCsv(log.rows(), out.Path() + "/log.csv");
+  vr.Finish();
   // Typed: the run ended by a request (end of run, signal) and no fault came before or after it.
   const bool clean_stop = control::IsStopRequest(res.stop_cause) && res.fault == control::FaultCode::kNone;
   write_report({{"loop",
