@@ -21,3 +21,7 @@ forcebot_test(population_e2e_test SOURCES population_e2e_test.cpp LIBS nlohmann_
 target_compile_definitions(population_e2e_test PRIVATE FORCEBOT_CLI="$<TARGET_FILE:forcebot>")
 add_dependencies(population_e2e_test forcebot)
 forcebot_test(can_rehearsal_e2e_test SOURCES can_rehearsal_e2e_test.cpp LIBS forcebot_replay nlohmann_json::nlohmann_json)
+# Random fault schedules (`forcebot faults`): every safety property on a few hundred schedules, as a process.
+forcebot_test(fault_schedule_e2e_test SOURCES fault_schedule_e2e_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(fault_schedule_e2e_test PRIVATE FORCEBOT_CLI="$<TARGET_FILE:forcebot>")
+add_dependencies(fault_schedule_e2e_test forcebot)

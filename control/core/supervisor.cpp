@@ -224,9 +224,13 @@ SupervisorOutput Step(const SupervisorParams& p, SupervisorState& s, const Super
         out.clamped[k] = v != a.v_request_mps;
         break;
       case SupervisorMode::kStopping: {
-        // Ramp to rest; the soft-limit law still applies (it only ever brings |v| down).
+        // Ramp to rest; the soft-limit law still applies (it only ever brings |v| down), but only from a position
+        // inside the hard limits: one beyond them (kOutOfWorkspace: a lying encoder, or an end stop that holds the
+        // axis anyway) would turn the ramp into a step to 0.
         v = StopRamp(s.v_cmd_mps[k], p.stop_decel_mps2, dt_s);
-        if (std::isfinite(a.x_m)) {
+        const AxisLimits& hard = p.axis[k];
+        if (std::isfinite(a.x_m) && a.x_m >= hard.hard_min_m - p.hard_limit_tolerance_m &&
+            a.x_m <= hard.hard_max_m + p.hard_limit_tolerance_m) {
           const double lim = LimitAxisCommand(p, p.axis[k], v, a.x_m);
           if (std::fabs(lim) < std::fabs(v)) v = lim;
         }

@@ -466,5 +466,29 @@ TEST(SupervisorHealth, ADeviceFaultNamesTheDevicesCause) {
   EXPECT_STREQ(b.out.cause_name, "ati_eeprom_failure");
 }
 
+// Found by the random fault schedules (design/sim/fault_schedule.hpp): an encoder that reports a position beyond
+// the hard limit while its axis moves toward it made the stop's soft-limit law step the command to 0 at once.
+// Such a position trips kOutOfWorkspace and cannot place the braking curve: the axis ramps like the others.
+TEST(Supervisor, APositionBeyondTheHardLimitStopsByTheRampNotByAStep) {
+  Bench b;
+  b.Activate();
+  for (int k = 0; k < 100; ++k) {
+    b.in.axis[0].v_request_mps = -0.45;
+    b.in.axis[0].x_m = 0.0;  // well inside, moving toward the min limit
+    b.Tick();
+  }
+  ASSERT_NEAR(b.out.v_cmd_mps[0], -0.45, 1e-12);
+  b.Tick([](SupervisorInput& in) { in.axis[0].x_m = -0.52; });  // 2 cm beyond hard_min (-0.5)
+  EXPECT_EQ(b.out.mode, SupervisorMode::kStopping);
+  EXPECT_EQ(b.out.fault, FaultCode::kOutOfWorkspace);
+  EXPECT_NEAR(b.out.v_cmd_mps[0], -0.45 + 5.0 * kT, 1e-12) << "one ramp step, not a step to 0";
+  for (int k = 0; k < 10; ++k) b.Tick([](SupervisorInput& in) { in.axis[0].x_m = -0.52; });
+  EXPECT_NEAR(b.out.v_cmd_mps[0], -0.45 + 11 * 5.0 * kT, 1e-12);
+  // Inside the hard limits the soft-limit law still brakes the stop: 1 mm inside the soft limit it allows
+  // sqrt(2 a d) = 0.1 m/s.
+  b.Tick([](SupervisorInput& in) { in.axis[0].x_m = -0.479; });
+  EXPECT_NEAR(b.out.v_cmd_mps[0], -std::sqrt(2 * 5.0 * 0.001), 1e-12);
+}
+
 }  // namespace
 }  // namespace forcebot::control

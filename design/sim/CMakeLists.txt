@@ -19,3 +19,9 @@ if(TARGET forcebot_mocap)
   forcebot_test(sim_trial_test SOURCES sim_trial_test.cpp test_fixtures.cpp LIBS forcebot_sim forcebot_mocap)
 endif()
 forcebot_bench(bench_sim_rig SOURCES sim_rig_bench.cpp test_fixtures.cpp LIBS forcebot_sim)
+# Random fault schedules (`forcebot faults`): the real controller against the ideal-gantry rig, the simulated rig or
+# the CAN rehearsal, with faults from the supervisor's catalog at random times; the property checker.
+add_library(forcebot_fault_schedule ideal_rig.cpp fault_schedule.cpp)
+forcebot_target(forcebot_fault_schedule)
+target_link_libraries(forcebot_fault_schedule PUBLIC forcebot_sim forcebot_runtime PRIVATE forcebot_can_rehearsal)
+forcebot_test(fault_schedule_test SOURCES fault_schedule_test.cpp test_fixtures.cpp LIBS forcebot_fault_schedule)

@@ -173,4 +173,8 @@ nlohmann::json CanRehearsal::Report() const {
   return j;
 }
 
+void CanRehearsal::InjectBusOff(int bus) {
+  if (bus >= 0 && static_cast<std::size_t>(bus) < layout_.buses.size()) devices_->Bus(static_cast<std::size_t>(bus)).InjectBusOff(false);
+}
+
 }  // namespace forcebot::sim

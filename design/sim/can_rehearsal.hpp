@@ -73,6 +73,8 @@ class CanRehearsal : public runtime::RigBackend {
   void Stop() override;
 
   can::CanRigBackend& backend() { return *backend_; }
+  // Fault injection (fault schedules): the layout's bus `bus` goes bus-off now (its restart succeeds).
+  void InjectBusOff(int bus);
   const can::CanRigBackend& backend() const { return *backend_; }
   // Per bus, valid after Stop().
   const std::vector<CanBusLoad>& bus_load() const { return bus_load_; }

@@ -27,6 +27,7 @@ void RegisterReplay(CLI::App& app, Registry& registry);
 void RegisterFit(CLI::App& app, Registry& registry);
 void RegisterRender(CLI::App& app, Registry& registry);
 void RegisterCan(CLI::App& app, Registry& registry);
+void RegisterFaults(CLI::App& app, Registry& registry);
 
 inline void RegisterAll(CLI::App& app, Registry& registry) {
   RegisterSize(app, registry);
@@ -34,6 +35,7 @@ inline void RegisterAll(CLI::App& app, Registry& registry) {
   RegisterFit(app, registry);
   RegisterRender(app, registry);
   RegisterCan(app, registry);
+  RegisterFaults(app, registry);
 }
 
 }  // namespace forcebot::cli
