@@ -365,7 +365,13 @@ void PropertyChecker::Observe(double t_loop_s, double t, double t_prev, const ru
         << "] + " << over * 1e3 << " mm";
       Fail(Property::kLimits, m.str());
     }
-    const bool driven = out.mode == SupervisorMode::kActive || stopping;  // held / inactive: judged by `stop`
+    // Moved by the controller: active, or stopping with a non-zero command. An axis commanded 0 (holding) that still
+    // moves is pushed by the user against the holding drive: recorded (held_speed_max_mps), not a limit the
+    // controller broke.
+    const bool driven = out.mode == SupervisorMode::kActive || (stopping && cmd.axis[a].velocity_mps != 0.0);
+    if (!driven && (stopping || held)) {
+      result_.held_speed_max_mps = std::max(result_.held_speed_max_mps, std::fabs(ar.velocity_mps));
+    }
     if (driven && std::fabs(ar.velocity_mps) > s.max_actuator_speed_mps + params_.supervisor.overspeed_margin_mps) {
       m << "axis " << a << " moving at " << ar.velocity_mps << " m/s";
       Fail(Property::kLimits, m.str());
@@ -672,6 +678,8 @@ namespace {
 void Tally(PlantTally& t, const FaultSchedule& s, const ScheduleResult& r) {
   ++t.schedules;
   t.cycles += r.cycles;
+  t.held_speed_max_mps = std::max(t.held_speed_max_mps, r.held_speed_max_mps);
+  t.held_dragged += r.held_speed_max_mps > kHeldDraggedSpeed_mps;
   t.passed += r.pass();
   for (const InjectedFault& f : s.faults) ++t.kinds[static_cast<std::size_t>(f.kind)];
   for (int i = 0; i < kNumProperties; ++i) {
@@ -683,6 +691,8 @@ void Tally(PlantTally& t, const FaultSchedule& s, const ScheduleResult& r) {
 void Merge(PlantTally& into, const PlantTally& t) {
   into.schedules += t.schedules;
   into.cycles += t.cycles;
+  into.held_speed_max_mps = std::max(into.held_speed_max_mps, t.held_speed_max_mps);
+  into.held_dragged += t.held_dragged;
   into.passed += t.passed;
   for (std::size_t i = 0; i < into.kinds.size(); ++i) into.kinds[i] += t.kinds[i];
   for (std::size_t i = 0; i < into.checked.size(); ++i) {

@@ -22,7 +22,7 @@
 //   limits       every command |v_cmd| <= max_actuator_speed_mps, walk speed <= max_walking_speed_mps; every
 //                axis with a working drive stays inside its soft limits + SoftLimitOvershoot_m (or no further out
 //                than it started, when the trial places a foot beyond them at the start) and, while the controller
-//                moves it (active, stopping), below max_actuator_speed_mps + overspeed_margin_mps (plant readings,
+//                moves it (active, or stopping with a non-zero command), below max_actuator_speed_mps + overspeed_margin_mps (plant readings,
 //                before any corruption; on the CAN rehearsal the plant's truth behind the devices)
 //   detection    for each fault, the first cycle k whose delivered input meets the rule's condition (its onset):
 //                by cycle k + 1 (within 2 control cycles) the rule's bit is latched and the mode is stopping or held
@@ -144,6 +144,9 @@ struct PropertyOutcome {
 struct ScheduleResult {
   std::array<PropertyOutcome, kNumProperties> property{};
   long cycles = 0;
+  // The fastest an axis moved while the controller commanded it 0 in a stop or hold (the user pushing it against
+  // the holding drive; the virtual user walks on through the hold, which a person strapped in would not).
+  double held_speed_max_mps = 0;
   bool pass() const {
     for (const auto& p : property)
       if (!p.pass) return false;
@@ -218,8 +221,13 @@ struct CampaignFailure {
   std::vector<std::string> failed;  // "property: why"
 };
 
+// A held axis moving faster than this (the supervisor's rest speed x 5) counts as dragged by the user.
+constexpr double kHeldDraggedSpeed_mps = 0.1;
+
 struct PlantTally {
   long schedules = 0, cycles = 0, passed = 0;
+  long held_dragged = 0;           // schedules with held_speed_max_mps > kHeldDraggedSpeed_mps
+  double held_speed_max_mps = 0;   // over all schedules
   std::array<long, kNumFaultKinds> kinds{};     // faults injected, by kind
   std::array<long, kNumProperties> checked{}, pass{};
   double seconds = 0;                           // wall time of this plant's runs

@@ -75,6 +75,8 @@ nlohmann::json TallyJson(const sim::PlantTally& t) {
   return {{"schedules", t.schedules},
           {"passed", t.passed},
           {"cycles", t.cycles},
+          {"held_dragged", t.held_dragged},
+          {"held_speed_max_mps", t.held_speed_max_mps},
           {"seconds", t.seconds},
           {"schedules_per_s", t.seconds > 0 ? static_cast<double>(t.schedules) / t.seconds : 0.0},
           {"faults_by_kind", kinds},
@@ -150,7 +152,10 @@ int RunFaults(const FaultsFlags& f) {
     if (t.schedules == 0) continue;
     std::cout << "  " << sim::PlantName(static_cast<sim::PlantKind>(p)) << ": " << t.passed << " / " << t.schedules
               << " schedules pass, " << std::setprecision(0)
-              << (t.seconds > 0 ? static_cast<double>(t.schedules) / t.seconds : 0.0) << " schedules/s per job\n";
+              << (t.seconds > 0 ? static_cast<double>(t.schedules) / t.seconds : 0.0) << " schedules/s per job; "
+              << t.held_dragged << " with a held axis pushed faster than " << std::setprecision(1)
+              << sim::kHeldDraggedSpeed_mps
+              << " m/s by the user (fastest " << std::setprecision(2) << t.held_speed_max_mps << " m/s)\n";
     for (int q = 0; q < sim::kNumProperties; ++q)
       std::cout << "    " << std::left << std::setw(15) << sim::PropertyName(static_cast<sim::Property>(q))
                 << t.pass[static_cast<std::size_t>(q)] << " / " << t.checked[static_cast<std::size_t>(q)] << "\n";
