@@ -211,4 +211,68 @@ TEST(SafetyEndToEnd, DriveFaultStopsTheOtherAxesAndHoldsZ) {
   EXPECT_FALSE(tr.ever_disabled);
 }
 
+// Limit-switch recovery on the simulated rig: the right X platform starts on its max switch (1 mm before the end
+// stop) with the user standing on both platforms; the rig stops and holds with the fault latched; a jog toward the
+// switch is refused, one away from it runs at the jog speed until the switch has opened plus the margin, then holds;
+// the reset is refused before the jog and accepted after it.
+TEST(SafetyEndToEnd, LimitSwitchRecoveryJogsTheAxisOffItsSwitch) {
+  const auto& prof = Shared().profile;
+  sim::SimRig rig(prof);
+  rig.PlacePlatform(0, prof.x.limits.max_m - 0.001, prof.workspace.ground_z_m);
+  rig.PlacePlatform(1, 0.0, prof.workspace.ground_z_m);
+  for (int f = 0; f < 2; ++f) rig.SetUserForce(f, 0.0, -0.5 * 80 * 9.81);  // an 80 kg user standing
+  std::string error;
+  ASSERT_TRUE(rig.Start(error)) << error;
+  const forcebot::control::ControllerParams params = forcebot::control::ParamsFromProfile(prof);
+  runtime::RigController controller(params, 0.0);
+  controller.RequestActivate();
+  runtime::RigReadings r{};
+  runtime::RigCommands c{};
+  const double T = prof.control.period_s;
+  const auto run = [&](int cycles, const std::function<void(int)>& each) {
+    for (int k = 0; k < cycles; ++k) {
+      const double t = rig.truth().t_s + T;
+      rig.Read(t, r);
+      controller.Cycle(t, r, c);
+      rig.Write(t, c);
+      if (each) each(k);
+    }
+  };
+  run(600, nullptr);
+  ASSERT_EQ(controller.output().mode, SupervisorMode::kHeld);
+  ASSERT_EQ(controller.output().fault, FaultCode::kLimitSwitch);
+  ASSERT_TRUE(r.foot[0].x.limit_max);
+  controller.RequestReset();
+  run(1, nullptr);
+  EXPECT_EQ(controller.output().mode, SupervisorMode::kHeld) << "reset refused: the switch is pressed";
+  controller.RequestJog(0, +0.02);  // toward the switch
+  run(50, nullptr);
+  EXPECT_EQ(controller.output().mode, SupervisorMode::kHeld);
+  const double x0 = r.foot[0].x.position_m;
+  EXPECT_NEAR(x0, prof.x.limits.max_m - 0.001, 0.001) << "did not move";
+  controller.RequestJog(0, -0.3);  // away, faster than the jog speed allows
+  double max_v = 0, release_x = 0, z_min = 1e9;
+  bool released = false, jogged = false;
+  run(3000, [&](int) {
+    jogged |= controller.output().mode == SupervisorMode::kJogging;
+    max_v = std::max(max_v, std::abs(r.foot[0].x.velocity_mps));
+    for (int f = 0; f < 2; ++f) z_min = std::min(z_min, r.foot[f].z.position_m);
+    for (const auto& a : c.axis) EXPECT_TRUE(a.enable);
+    if (!released && !r.foot[0].x.limit_max) {
+      released = true;
+      release_x = r.foot[0].x.position_m;
+    }
+  });
+  EXPECT_TRUE(jogged);
+  ASSERT_TRUE(released);
+  EXPECT_EQ(controller.output().mode, SupervisorMode::kHeld);
+  EXPECT_LT(max_v, params.supervisor.jog_speed_mps * 1.2) << "the jog speed, with the servo's overshoot";
+  EXPECT_GE(release_x - r.foot[0].x.position_m, params.supervisor.jog_margin_m - 1e-4);
+  EXPECT_LE(release_x - r.foot[0].x.position_m, params.supervisor.jog_margin_m + 0.002);
+  EXPECT_GT(z_min, prof.workspace.ground_z_m - 0.002) << "Z held the user throughout";
+  controller.RequestReset();
+  run(1, nullptr);
+  EXPECT_EQ(controller.output().mode, SupervisorMode::kInactive) << "the cause is gone: the reset is accepted";
+}
+
 }  // namespace

@@ -136,6 +136,8 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
   sup.activate_request = in.activate_request;
   sup.reset_request = in.reset_request;
   sup.stop_request = in.stop_request;
+  sup.jog_axis = in.jog_axis;
+  sup.jog_v_mps = in.jog_v_mps;
   for (int i = 0; i < kNumFeet; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     const GaitFootOutput& g = gait.foot[k];

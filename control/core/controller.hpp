@@ -56,6 +56,8 @@ struct ControllerInput {
   bool activate_request = false;
   bool reset_request = false;
   StopCause stop_request = StopCause::kNone;  // a stop request (operator, signal, end of run, VR)
+  int jog_axis = -1;                 // limit-switch recovery request (supervisor.hpp): axis 0..3, -1 none
+  double jog_v_mps = 0.0;            // ... requested velocity (away from the pressed switch)
   // Optional (VR): height above terrain.ground_z_m of the next step landed; NaN: from the terrain table.
   double next_step_height_m = std::numeric_limits<double>::quiet_NaN();
 };

@@ -53,6 +53,7 @@ const char* ModeName(SupervisorMode m) noexcept {
     case SupervisorMode::kActive: return "active";
     case SupervisorMode::kStopping: return "stopping";
     case SupervisorMode::kHeld: return "held";
+    case SupervisorMode::kJogging: return "jogging";
   }
   return "unknown";
 }
@@ -67,7 +68,11 @@ SupervisorMode NextMode(SupervisorMode mode, SupervisorEvents e) noexcept {
     case SupervisorMode::kStopping:
       return e.at_rest ? SupervisorMode::kHeld : SupervisorMode::kStopping;
     case SupervisorMode::kHeld:
+      if (e.jog) return SupervisorMode::kJogging;
       return (!e.fault && e.reset) ? SupervisorMode::kInactive : SupervisorMode::kHeld;
+    case SupervisorMode::kJogging:
+      if (e.fault || e.stop) return SupervisorMode::kStopping;
+      return e.jog_done ? SupervisorMode::kHeld : SupervisorMode::kJogging;
   }
   return SupervisorMode::kStopping;
 }
@@ -163,6 +168,39 @@ Health FirstWarning(const SupervisorInput& in) noexcept {
   return Health{};
 }
 
+// Limit-switch recovery: may the jog in `in` start? (held, only kLimitSwitch latched and present, the axis's switch
+// pressed, a finite velocity away from it). On yes, the jog's state is set up.
+bool StartJog(const SupervisorParams& p, SupervisorState& s, const SupervisorInput& in, FaultMask present) noexcept {
+  const FaultMask limit = FaultBit(FaultCode::kLimitSwitch);
+  if (s.mode != SupervisorMode::kHeld || in.jog_axis < 0 || in.jog_axis >= kNumAxes) return false;
+  if ((present & ~limit) != 0 || (s.latched_mask & ~limit) != 0) return false;
+  const SupervisorAxisInput& a = in.axis[static_cast<std::size_t>(in.jog_axis)];
+  if (a.limit_min == a.limit_max || !std::isfinite(in.jog_v_mps) || !std::isfinite(a.x_m)) return false;
+  const double away = a.limit_max ? -1.0 : 1.0;  // toward the workspace
+  if (in.jog_v_mps * away <= 0.0) return false;
+  s.jog_axis = in.jog_axis;
+  s.jog_v_mps = away * std::min(std::fabs(in.jog_v_mps), p.jog_speed_mps);
+  s.jog_start_m = a.x_m;
+  s.jog_released = s.jog_ending = false;
+  return true;
+}
+
+// The jogged axis's command: ramp to the jog speed; past the release point + margin (or the travel cap), ramp to 0.
+double JogCommand(const SupervisorParams& p, SupervisorState& s, const SupervisorAxisInput& a, double dt_s) noexcept {
+  const double v_prev = s.v_cmd_mps[static_cast<std::size_t>(s.jog_axis)];
+  if (!s.jog_released && !a.limit_min && !a.limit_max) {
+    s.jog_released = true;
+    s.jog_release_m = a.x_m;
+  }
+  if ((s.jog_released && std::fabs(a.x_m - s.jog_release_m) >= p.jog_margin_m) ||
+      std::fabs(a.x_m - s.jog_start_m) >= p.jog_max_travel_m) {
+    s.jog_ending = true;
+  }
+  if (s.jog_ending) return StopRamp(v_prev, p.stop_decel_mps2, dt_s);
+  const double dv = p.stop_decel_mps2 * dt_s;
+  return std::clamp(s.jog_v_mps, v_prev - dv, v_prev + dv);
+}
+
 }  // namespace
 
 SupervisorOutput Step(const SupervisorParams& p, SupervisorState& s, const SupervisorInput& in) noexcept {
@@ -200,6 +238,11 @@ SupervisorOutput Step(const SupervisorParams& p, SupervisorState& s, const Super
   ev.reset = in.reset_request;
   ev.stop = IsStopRequest(in.stop_request);
   ev.at_rest = commands_zero && (settled || s.rest_s >= p.settle_timeout_s);
+  const bool jogging = s.mode == SupervisorMode::kJogging;
+  if (jogging) ev.fault = (present & ~FaultBit(FaultCode::kLimitSwitch)) != 0;  // the jogged switch is expected
+  ev.jog_done = jogging && s.jog_ending && s.v_cmd_mps[static_cast<std::size_t>(s.jog_axis)] == 0.0;
+  ev.jog = StartJog(p, s, in, present);
+  out.jog_refused = in.jog_axis >= 0 && !ev.jog;
   const SupervisorMode before = s.mode;
   s.mode = NextMode(before, ev);
   out.reset_refused = in.reset_request && before == SupervisorMode::kHeld && present != 0;
@@ -236,6 +279,9 @@ SupervisorOutput Step(const SupervisorParams& p, SupervisorState& s, const Super
         }
         break;
       }
+      case SupervisorMode::kJogging:
+        v = i == s.jog_axis ? JogCommand(p, s, a, dt_s) : 0.0;
+        break;
       case SupervisorMode::kInactive:
       case SupervisorMode::kHeld:
         v = 0.0;  // hold: velocity 0 with the drive enabled

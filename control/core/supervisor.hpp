@@ -33,6 +33,13 @@
 // drive enabled: Z never drops, the supervisor never asks for a disable). Faults are latched; the first one is
 // kept as the reason; reset succeeds only in kHeld and only when no cause is present any more; it leads to
 // kInactive, and motion needs an explicit activate.
+// Limit-switch recovery (kJogging): held with only kLimitSwitch latched and present, a jog request for an axis whose
+// switch is pressed, moving away from that switch (toward the workspace), starts the jog: that axis ramps (at
+// stop_decel_mps2) to the requested speed capped at jog_speed_mps, the others hold, the fault stays latched. The jog
+// ends once the switch has released and the axis has gone jog_margin_m past the release point (or after
+// jog_max_travel_m without a release: a switch that does not open), ramping back to 0 and holding (kHeld): the
+// cause is gone and a reset is accepted. Refused (jog_refused) in any other mode or fault state, for an axis whose
+// switch is not pressed, or toward the switch. Any other cause during the jog starts the safe stop.
 #pragma once
 
 #include <array>
@@ -80,7 +87,7 @@ constexpr FaultMask FaultBit(FaultCode c) noexcept { return c == FaultCode::kNon
 FaultCode FirstFault(FaultMask mask) noexcept;
 
 // Lifecycle: inactive (readable, no motion) -> active -> stopping -> held -> (reset) inactive.
-enum class SupervisorMode : std::uint8_t { kInactive = 0, kActive = 1, kStopping = 2, kHeld = 3 };
+enum class SupervisorMode : std::uint8_t { kInactive = 0, kActive = 1, kStopping = 2, kHeld = 3, kJogging = 4 };
 
 const char* ModeName(SupervisorMode m) noexcept;
 
@@ -90,13 +97,16 @@ struct SupervisorEvents {
   bool reset = false;     // reset requested (only counts when no cause is present)
   bool at_rest = false;   // every axis command is 0 (and the axes have settled)
   bool stop = false;      // a stop request (not a fault: nothing latches)
+  bool jog = false;       // an accepted jog request (held, only the limit switch latched and present)
+  bool jog_done = false;  // the jog has ended (its axis back at rest past the release margin)
 };
 
 // The transition function (faults win over everything; reset needs no fault present):
 //   inactive: fault or stop -> stopping; activate -> active
 //   active:   fault or stop -> stopping
 //   stopping: at rest -> held                      (whether or not a cause is still present)
-//   held:     reset and no fault -> inactive       (a fault keeps held)
+//   held:     reset and no fault -> inactive       (a fault keeps held); jog -> jogging
+//   jogging:  fault (other than the jogged limit switch) or stop -> stopping; jog done -> held
 SupervisorMode NextMode(SupervisorMode mode, SupervisorEvents events) noexcept;
 
 struct AxisLimits {
@@ -117,6 +127,9 @@ struct SupervisorParams {
   double hard_limit_tolerance_m = 0.005;
   double rest_speed_mps = 0.02;        // stopping -> held: commands 0 and every |v| below this ...
   double settle_timeout_s = 0.5;       // ... or commands 0 for this long
+  double jog_speed_mps = 0.02;         // limit-switch recovery: the jog's speed cap (a slow, deliberate move)
+  double jog_margin_m = 0.005;         // ... it goes on this far past the switch's release point
+  double jog_max_travel_m = 0.05;      // ... and ends after this travel without a release (a switch stuck closed)
   std::array<AxisLimits, kNumAxes> axis{};
 };
 
@@ -146,6 +159,8 @@ struct SupervisorInput {
   bool activate_request = false;
   bool reset_request = false;
   StopCause stop_request = StopCause::kNone;  // a request (IsStopRequest) makes a safe stop
+  int jog_axis = -1;                 // limit-switch recovery: the axis to jog off its switch (-1: no request)
+  double jog_v_mps = 0.0;            // ... its requested velocity (sign = direction; capped at jog_speed_mps)
 };
 
 struct SupervisorState {
@@ -158,6 +173,9 @@ struct SupervisorState {
   double t_prev_s = 0.0;
   bool has_prev = false;
   double rest_s = 0.0;  // how long every command has been 0 while stopping
+  int jog_axis = -1;               // the jog (kJogging): axis, target velocity, start, release point, ending
+  double jog_v_mps = 0.0, jog_start_m = 0.0, jog_release_m = 0.0;
+  bool jog_released = false, jog_ending = false;
 };
 
 struct SupervisorOutput {
@@ -172,6 +190,7 @@ struct SupervisorOutput {
   bool motion_allowed = false;         // active: the requests pass (clamped)
   std::array<bool, kNumAxes> clamped{};  // a speed or soft-limit clamp changed the request
   bool reset_refused = false;          // a reset was asked while a cause is present
+  bool jog_refused = false;            // a jog was asked that the rules above do not allow
 };
 
 // Causes present in this input (does not change the state except through the time it reads).

@@ -490,5 +490,136 @@ TEST(Supervisor, APositionBeyondTheHardLimitStopsByTheRampNotByAStep) {
   EXPECT_NEAR(b.out.v_cmd_mps[0], -std::sqrt(2 * 5.0 * 0.001), 1e-12);
 }
 
+// Limit-switch recovery: a bench whose right X axis has run onto its max switch (0.5 m) and is held with only
+// kLimitSwitch latched; the switch is open below 0.498 m (it closes 2 mm before the end stop).
+struct JogBench : Bench {
+  JogBench() {
+    Activate();
+    in.axis[0].x_m = 0.499;
+    in.axis[0].limit_max = true;
+    Tick();
+    EXPECT_EQ(out.fault, FaultCode::kLimitSwitch);
+    for (int k = 0; k < 2000 && out.mode != SupervisorMode::kHeld; ++k) Tick();
+    EXPECT_EQ(out.mode, SupervisorMode::kHeld);
+  }
+  // One step with the switch following the position.
+  SupervisorOutput Step(int jog_axis = -1, double jog_v = 0.0) {
+    in.jog_axis = jog_axis;
+    in.jog_v_mps = jog_v;
+    in.axis[0].limit_max = in.axis[0].x_m >= 0.498;
+    Tick();
+    in.jog_axis = -1;
+    return out;
+  }
+};
+
+TEST(SupervisorJog, AJogAwayFromThePressedSwitchRunsCappedEndsPastTheReleaseAndAllowsTheReset) {
+  JogBench b;
+  b.in.reset_request = true;
+  b.Tick();
+  ASSERT_TRUE(b.out.reset_refused) << "the switch is still pressed";
+  b.Step(0, -0.5);  // away from the max switch, asking for far more than the jog speed
+  ASSERT_EQ(b.out.mode, SupervisorMode::kJogging);
+  EXPECT_FALSE(b.out.jog_refused);
+  EXPECT_EQ(b.out.fault, FaultCode::kLimitSwitch) << "the fault stays latched through the jog";
+  double max_speed = 0, release_x = 0, prev = b.out.v_cmd_mps[0];
+  EXPECT_NEAR(prev, -5.0 * kT, 1e-12) << "the jog starts with one ramp step";
+  bool released = false;
+  int k = 0;
+  for (; k < 5000 && b.out.mode == SupervisorMode::kJogging; ++k) {
+    b.Step();
+    const double v = b.out.v_cmd_mps[0];
+    max_speed = std::max(max_speed, std::fabs(v));
+    EXPECT_LE(v, 0.0) << "only away from the switch";
+    EXPECT_LE(std::fabs(v - prev), 5.0 * kT + 1e-12) << "ramped";
+    prev = v;
+    for (int i = 1; i < kNumAxes; ++i) EXPECT_EQ(b.out.v_cmd_mps[i], 0.0) << "the other axes hold";
+    if (!released && !b.in.axis[0].limit_max) {
+      released = true;
+      release_x = b.in.axis[0].x_m;
+    }
+  }
+  EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
+  EXPECT_NEAR(max_speed, b.p.jog_speed_mps, 1e-12) << "capped at the jog speed";
+  ASSERT_TRUE(released);
+  const double past = release_x - b.in.axis[0].x_m;  // how far past the release point it stopped
+  EXPECT_GE(past, b.p.jog_margin_m);
+  // It stops within one ramp of the margin: v^2 / (2 a) + one period at the jog speed.
+  EXPECT_LE(past, b.p.jog_margin_m + b.p.jog_speed_mps * b.p.jog_speed_mps / 10.0 + 2 * b.p.jog_speed_mps * kT);
+  EXPECT_EQ(b.out.v_cmd_mps[0], 0.0);
+  b.in.reset_request = true;
+  b.Tick();
+  EXPECT_FALSE(b.out.reset_refused);
+  EXPECT_EQ(b.out.mode, SupervisorMode::kInactive) << "the cause is gone: the reset is accepted";
+}
+
+TEST(SupervisorJog, TowardTheSwitchAnotherAxisAndNonFiniteRequestsAreRefused) {
+  JogBench b;
+  for (const auto& [axis, v] : {std::pair<int, double>{0, 0.01}, {0, 0.0}, {0, kNaN}, {1, 0.01}, {1, -0.01}, {7, -0.01}}) {
+    b.Step(axis, v);
+    EXPECT_TRUE(b.out.jog_refused) << "axis " << axis << " v " << v;
+    EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
+    for (double c : b.out.v_cmd_mps) EXPECT_EQ(c, 0.0);
+  }
+}
+
+TEST(SupervisorJog, RefusedInAnyOtherFaultStateOrMode) {
+  {  // another fault latched beside the limit switch (the E-stop was pressed, and released since)
+    JogBench b;
+    b.Tick([](SupervisorInput& in) { in.estop_pressed = true; });
+    b.Step(0, -0.01);
+    EXPECT_TRUE(b.out.jog_refused);
+    EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
+  }
+  {  // another cause present now
+    JogBench b;
+    b.in.axis[2].drive_fault = true;
+    b.Step(0, -0.01);
+    EXPECT_TRUE(b.out.jog_refused);
+    EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
+  }
+  {  // active, not held
+    Bench b;
+    b.Activate();
+    b.in.jog_axis = 0;
+    b.in.jog_v_mps = -0.01;
+    b.Tick();
+    EXPECT_TRUE(b.out.jog_refused);
+    EXPECT_EQ(b.out.mode, SupervisorMode::kActive);
+  }
+}
+
+TEST(SupervisorJog, AnotherCauseOrAStopDuringTheJogStartsTheSafeStop) {
+  for (int variant = 0; variant < 2; ++variant) {
+    JogBench b;
+    b.Step(0, -0.02);
+    for (int k = 0; k < 30; ++k) b.Step();
+    ASSERT_EQ(b.out.mode, SupervisorMode::kJogging);
+    const double v0 = b.out.v_cmd_mps[0];
+    ASSERT_LT(v0, 0.0);
+    if (variant == 0) b.in.estop_pressed = true; else b.in.stop_request = StopCause::kOperator;
+    b.Step();
+    b.in.stop_request = StopCause::kNone;
+    EXPECT_EQ(b.out.mode, SupervisorMode::kStopping) << variant;
+    EXPECT_NEAR(b.out.v_cmd_mps[0], std::min(0.0, v0 + 5.0 * kT), 1e-12) << "ramps down from the jog speed";
+    for (int k = 0; k < 1000 && b.out.mode == SupervisorMode::kStopping; ++k) b.Step();
+    EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
+  }
+}
+
+TEST(SupervisorJog, AStuckSwitchEndsTheJogAfterItsTravelCap) {
+  JogBench b;
+  b.Step(0, -0.02);
+  for (int k = 0; k < 20000 && b.out.mode == SupervisorMode::kJogging; ++k) {
+    b.in.axis[0].limit_max = true;  // never opens
+    b.Tick();
+  }
+  EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
+  EXPECT_NEAR(0.499 - b.in.axis[0].x_m, b.p.jog_max_travel_m, 0.001);
+  b.in.reset_request = true;
+  b.Tick();
+  EXPECT_TRUE(b.out.reset_refused) << "still pressed";
+}
+
 }  // namespace
 }  // namespace forcebot::control

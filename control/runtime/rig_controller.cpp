@@ -75,6 +75,8 @@ bool RigController::Cycle(double t_s, const RigReadings& readings, RigCommands& 
   in_.activate_request = activate_.exchange(false, std::memory_order_relaxed);
   in_.reset_request = reset_.exchange(false, std::memory_order_relaxed);
   in_.stop_request = static_cast<control::StopCause>(stop_.exchange(0, std::memory_order_relaxed));
+  in_.jog_axis = jog_axis_.exchange(-1, std::memory_order_acquire);
+  in_.jog_v_mps = jog_v_mps_.load(std::memory_order_relaxed);
   in_.next_step_height_m = next_step_height_m_.load(std::memory_order_relaxed);
   out_ = control::Step(params_, state_, in_);
   ToRigCommands(out_, commands);
