@@ -567,6 +567,9 @@ TEST(SupervisorJog, RefusedInAnyOtherFaultStateOrMode) {
   {  // another fault latched beside the limit switch (the E-stop was pressed, and released since)
     JogBench b;
     b.Tick([](SupervisorInput& in) { in.estop_pressed = true; });
+    b.in.estop_pressed = false;
+    b.Tick();
+    ASSERT_EQ(b.out.present_mask, FaultBit(FaultCode::kLimitSwitch)) << "only the switch is present now";
     b.Step(0, -0.01);
     EXPECT_TRUE(b.out.jog_refused);
     EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);

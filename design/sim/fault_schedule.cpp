@@ -343,8 +343,12 @@ void PropertyChecker::Observe(double t_loop_s, double t, double t_prev, const ru
   for (const runtime::FootReading& f : plant.foot) {  // the user really pushes beyond the sensor's range
     present = present || std::fabs(f.force.fx_N) > s.sensor_max_force_N || std::fabs(f.force.fz_N) > s.sensor_max_force_N;
   }
-  // A fault the backend reports by itself (the CAN backend's own I/O or protocol fault) is a cause present too.
+  // A fault the backend reports by itself (the CAN backend's own I/O or protocol fault) is a cause present too, and so
+  // is an axis really faster than the overspeed limit (the virtual user dragging a held platform).
   present = present || plant.io.level == HealthLevel::kFault;
+  for (int a = 0; a < 4; ++a) {
+    present = present || std::fabs(Axis(plant, a).velocity_mps) > s.max_actuator_speed_mps + params_.supervisor.overspeed_margin_mps;
+  }
   if (plant.io.level == HealthLevel::kFault && backend_fault_.empty()) backend_fault_ = plant.io.cause_name;
 
   // limits
@@ -493,6 +497,7 @@ ScheduleResult PropertyChecker::Finish() {
     }
   }
   result_.cycles = cycle_;
+  result_.backend_fault = backend_fault_;
   return result_;
 }
 

@@ -36,8 +36,8 @@
 //                servo may still be converging to the commands in flight)
 //   drives_on    every drive is commanded enabled on every cycle, and each working drive reads enabled
 //   reset        a reset requested while an injected cause is present (its condition holds), a limit switch /
-//                end stop is physically reached, the user really pushes beyond the sensor's range or the backend
-//                reports an I/O fault of its own is refused (held stays held); one requested once every injected
+//                end stop is physically reached, the user really pushes beyond the sensor's range or drags an
+//                axis beyond the overspeed limit, or the backend reports an I/O fault of its own is refused (held stays held); one requested once every injected
 //                cause has cleared and nothing physical remains is accepted (held -> inactive)
 // Z drop, physically: a platform moving down at v0 when the stop begins can at best brake over v0^2 / (2 a_stop);
 // the servo follows the ramp one velocity-loop lag and transport delay late (v0 (tau + delay + T)); and a held
@@ -147,6 +147,7 @@ struct ScheduleResult {
   // The fastest an axis moved while the controller commanded it 0 in a stop or hold (the user pushing it against
   // the holding drive; the virtual user walks on through the hold, which a person strapped in would not).
   double held_speed_max_mps = 0;
+  std::string backend_fault;  // the first I/O fault the backend reported by itself ("" if none)
   bool pass() const {
     for (const auto& p : property)
       if (!p.pass) return false;
@@ -227,7 +228,8 @@ constexpr double kHeldDraggedSpeed_mps = 0.1;
 struct PlantTally {
   long schedules = 0, cycles = 0, passed = 0;
   long held_dragged = 0;           // schedules with held_speed_max_mps > kHeldDraggedSpeed_mps
-  double held_speed_max_mps = 0;   // over all schedules
+  double held_speed_max_mps = 0;
+  std::string backend_fault;  // the first I/O fault the backend reported by itself ("" if none)   // over all schedules
   std::array<long, kNumFaultKinds> kinds{};     // faults injected, by kind
   std::array<long, kNumProperties> checked{}, pass{};
   double seconds = 0;                           // wall time of this plant's runs

@@ -89,7 +89,8 @@ int RunReplaySeed(const FaultsFlags& f, const profile::RigProfile& prof, const T
   const sim::FaultSchedule s = sim::GenerateSchedule(space, f.replay_seed);
   const sim::ScheduleResult r = sim::RunSchedule(prof, f.profile, trials.motion, s, plant);
   std::cout << "forcebot faults --replay-seed " << f.replay_seed << " on the " << sim::PlantName(plant) << " rig: "
-            << sim::Describe(s, trials.names) << "\n  " << r.cycles << " cycles\n";
+            << sim::Describe(s, trials.names) << "\n  " << r.cycles << " cycles"
+            << (r.backend_fault.empty() ? std::string() : ", the backend reported " + r.backend_fault) << "\n";
   for (int p = 0; p < sim::kNumProperties; ++p) {
     const sim::PropertyOutcome& o = r.property[static_cast<std::size_t>(p)];
     std::cout << "  " << std::left << std::setw(15) << sim::PropertyName(static_cast<sim::Property>(p))
