@@ -63,6 +63,23 @@ TEST(FaultSchedule, ZDropAllowanceByHand) {
   EXPECT_NEAR(ZDropAllowed_m(p, -1.0), 0.002, 1e-12) << "moving up at the stop: only the sag";
 }
 
+// Platforms at rest on the ground, drives enabled, a fresh force reading.
+runtime::RigReadings RestingReadings(const profile::RigProfile& p) {
+  runtime::RigReadings r{};
+  for (auto& f : r.foot) {
+    f.z.position_m = p.workspace.ground_z_m;
+    f.x.enabled = f.z.enabled = true;
+    f.force.valid = true;
+  }
+  return r;
+}
+
+runtime::RigCommands Commands(double v_mps) {
+  runtime::RigCommands cmd{};
+  for (auto& a : cmd.axis) a = {v_mps, true};
+  return cmd;
+}
+
 // The checker judges from the rule's condition and the outputs, so a supervisor that misbehaves is caught. Here
 // the "supervisor" is scripted: outputs that accept a reset with the E-stop still pressed, commands that jump.
 TEST(FaultSchedule, CheckerCatchesAResetAcceptedWhileTheCauseIsPresent) {
@@ -71,14 +88,8 @@ TEST(FaultSchedule, CheckerCatchesAResetAcceptedWhileTheCauseIsPresent) {
   FaultSchedule s;
   s.faults.push_back({FaultKind::kEstopPressed, 0, 0, 0.010, 1.0});
   PropertyChecker c(p, params, s);
-  runtime::RigReadings r{};
-  for (auto& f : r.foot) {
-    f.z.position_m = p.workspace.ground_z_m;
-    f.x.enabled = f.z.enabled = true;
-    f.force.valid = true;
-  }
-  runtime::RigCommands cmd{};
-  for (auto& a : cmd.axis) a = {0.0, true};
+  runtime::RigReadings r = RestingReadings(p);
+  runtime::RigCommands cmd = Commands(0.0);
   control::ControllerOutput out;
   out.mode = SupervisorMode::kActive;
   double t = 0;
@@ -101,13 +112,8 @@ TEST(FaultSchedule, CheckerCatchesLateDetectionAndAStepInTheStopRamp) {
   FaultSchedule s;
   s.faults.push_back({FaultKind::kDriveFault, 1, 0, 0.005, 1.0});
   PropertyChecker c(p, params, s);
-  runtime::RigReadings r{};
-  for (auto& f : r.foot) {
-    f.z.position_m = p.workspace.ground_z_m;
-    f.x.enabled = f.z.enabled = true;
-  }
-  runtime::RigCommands cmd{};
-  for (auto& a : cmd.axis) a = {0.5, true};
+  runtime::RigReadings r = RestingReadings(p);
+  runtime::RigCommands cmd = Commands(0.5);
   control::ControllerOutput out;
   out.mode = SupervisorMode::kActive;
   double t = 0;
