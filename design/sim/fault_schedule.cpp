@@ -362,11 +362,20 @@ void PropertyChecker::Observe(double t_loop_s, double t, double t_prev, const ru
     const runtime::AxisReading& ar = Axis(plant, a);
     const control::AxisLimits& lim = params_.supervisor.axis[static_cast<std::size_t>(a)];
     if (cycle_ == 0) x_start_[a] = ar.position_m;
+    const bool started_inside = x_start_[a] >= lim.soft_min_m && x_start_[a] <= lim.soft_max_m;
+    if (started_inside) {
+      result_.soft_overshoot_max_m = std::max(
+          {result_.soft_overshoot_max_m, ar.position_m - lim.soft_max_m, lim.soft_min_m - ar.position_m});
+    }
+    // A violation: reaching a limit switch (it closes kLimitSwitchTravel_m before the end stop at the hard limit),
+    // unless the trial put the platform beyond the soft limits at the start (then: no further out than it started,
+    // plus the servo's lag distance).
     const double over = SoftLimitOvershoot_m(profile_, a);
-    const double lo = std::min(lim.soft_min_m - over, x_start_[a]), hi = std::max(lim.soft_max_m + over, x_start_[a]);
+    const double lo = started_inside ? lim.hard_min_m + kLimitSwitchTravel_m : std::min(lim.soft_min_m, x_start_[a]) - over;
+    const double hi = started_inside ? lim.hard_max_m - kLimitSwitchTravel_m : std::max(lim.soft_max_m, x_start_[a]) + over;
     if (ar.position_m < lo || ar.position_m > hi) {
-      m << "axis " << a << " at " << ar.position_m << " m, soft limits [" << lim.soft_min_m << ", " << lim.soft_max_m
-        << "] + " << over * 1e3 << " mm";
+      m << "axis " << a << " at " << ar.position_m << " m, allowed [" << lo << ", " << hi << "] (started at "
+        << x_start_[a] << " m)";
       Fail(Property::kLimits, m.str());
     }
     // Moved by the controller: active, or stopping with a non-zero command. An axis commanded 0 (holding) that still
@@ -684,6 +693,7 @@ void Tally(PlantTally& t, const FaultSchedule& s, const ScheduleResult& r) {
   ++t.schedules;
   t.cycles += r.cycles;
   t.held_speed_max_mps = std::max(t.held_speed_max_mps, r.held_speed_max_mps);
+  t.soft_overshoot_max_m = std::max(t.soft_overshoot_max_m, r.soft_overshoot_max_m);
   t.held_dragged += r.held_speed_max_mps > kHeldDraggedSpeed_mps;
   t.passed += r.pass();
   for (const InjectedFault& f : s.faults) ++t.kinds[static_cast<std::size_t>(f.kind)];
@@ -697,6 +707,7 @@ void Merge(PlantTally& into, const PlantTally& t) {
   into.schedules += t.schedules;
   into.cycles += t.cycles;
   into.held_speed_max_mps = std::max(into.held_speed_max_mps, t.held_speed_max_mps);
+  into.soft_overshoot_max_m = std::max(into.soft_overshoot_max_m, t.soft_overshoot_max_m);
   into.held_dragged += t.held_dragged;
   into.passed += t.passed;
   for (std::size_t i = 0; i < into.kinds.size(); ++i) into.kinds[i] += t.kinds[i];

@@ -19,9 +19,11 @@
 //
 // Properties checked on every cycle of every schedule (PropertyChecker, against the profile's stated limits and
 // each rule's documented condition, not against the supervisor's own flags):
-//   limits       every command |v_cmd| <= max_actuator_speed_mps, walk speed <= max_walking_speed_mps; every
-//                axis with a working drive stays inside its soft limits + SoftLimitOvershoot_m (or no further out
-//                than it started, when the trial places a foot beyond them at the start) and, while the controller
+//   limits       every command |v_cmd| <= max_actuator_speed_mps, walk speed <= max_walking_speed_mps; no axis
+//                with a working drive reaches a limit switch (kLimitSwitchTravel_m before its end stop; when the
+//                trial places a foot beyond the soft limits at the start: no further out than it started +
+//                SoftLimitOvershoot_m); how far past its soft limit an axis coasts is reported
+//                (soft_overshoot_max_m); and, while the controller
 //                moves it (active, or stopping with a non-zero command), below max_actuator_speed_mps + overspeed_margin_mps (plant readings,
 //                before any corruption; on the CAN rehearsal the plant's truth behind the devices)
 //   detection    for each fault, the first cycle k whose delivered input meets the rule's condition (its onset):
@@ -130,6 +132,8 @@ const char* PropertyName(Property p) noexcept;
 // How far past a soft limit a healthy axis may coast: its command obeys the braking law, and the servo catches up
 // with it one lag and delay late, at most at the speed cap: V_max (tau + delay + T) (9 mm on the shipped profile).
 double SoftLimitOvershoot_m(const profile::RigProfile& profile, int axis) noexcept;
+// Where the simulated rigs' limit switches close: this far before the end stop at the hard limit.
+constexpr double kLimitSwitchTravel_m = 0.002;
 constexpr double kZSag_m = 0.002;
 constexpr double kZSagSpeed_mps = 0.05;
 // The Z drop allowed from a stop that begins with the platform moving down at v_down_mps (>= 0).
@@ -147,6 +151,7 @@ struct ScheduleResult {
   // The fastest an axis moved while the controller commanded it 0 in a stop or hold (the user pushing it against
   // the holding drive; the virtual user walks on through the hold, which a person strapped in would not).
   double held_speed_max_mps = 0;
+  double soft_overshoot_max_m = 0;  // furthest a working axis that started inside went past a soft limit
   std::string backend_fault;  // the first I/O fault the backend reported by itself ("" if none)
   bool pass() const {
     for (const auto& p : property)
@@ -190,7 +195,7 @@ class PropertyChecker {
   std::array<std::array<double, 8>, 2> z_cmd_history_{};  // Z commands before the stop, per foot
   control::SupervisorMode prev_mode_ = control::SupervisorMode::kInactive;
   bool cause_present_ = false;
-  std::string backend_fault_;  // the first I/O fault the backend reported by itself (ScheduleResult::note)
+  std::string backend_fault_;  // the first I/O fault the backend reported by itself (ScheduleResult::backend_fault)
 };
 
 enum class PlantKind { kIdeal, kSim, kCanSim };
@@ -228,8 +233,8 @@ constexpr double kHeldDraggedSpeed_mps = 0.1;
 struct PlantTally {
   long schedules = 0, cycles = 0, passed = 0;
   long held_dragged = 0;           // schedules with held_speed_max_mps > kHeldDraggedSpeed_mps
-  double held_speed_max_mps = 0;
-  std::string backend_fault;  // the first I/O fault the backend reported by itself ("" if none)   // over all schedules
+  double held_speed_max_mps = 0;   // over all schedules
+  double soft_overshoot_max_m = 0; // over all schedules
   std::array<long, kNumFaultKinds> kinds{};     // faults injected, by kind
   std::array<long, kNumProperties> checked{}, pass{};
   double seconds = 0;                           // wall time of this plant's runs

@@ -77,6 +77,7 @@ nlohmann::json TallyJson(const sim::PlantTally& t) {
           {"cycles", t.cycles},
           {"held_dragged", t.held_dragged},
           {"held_speed_max_mps", t.held_speed_max_mps},
+          {"soft_overshoot_max_m", t.soft_overshoot_max_m},
           {"seconds", t.seconds},
           {"schedules_per_s", t.seconds > 0 ? static_cast<double>(t.schedules) / t.seconds : 0.0},
           {"faults_by_kind", kinds},
@@ -156,7 +157,8 @@ int RunFaults(const FaultsFlags& f) {
               << (t.seconds > 0 ? static_cast<double>(t.schedules) / t.seconds : 0.0) << " schedules/s per job; "
               << t.held_dragged << " with a held axis pushed faster than " << std::setprecision(1)
               << sim::kHeldDraggedSpeed_mps
-              << " m/s by the user (fastest " << std::setprecision(2) << t.held_speed_max_mps << " m/s)\n";
+              << " m/s by the user (fastest " << std::setprecision(2) << t.held_speed_max_mps << " m/s); furthest past a "
+              << "soft limit " << std::setprecision(1) << t.soft_overshoot_max_m * 1e3 << " mm\n";
     for (int q = 0; q < sim::kNumProperties; ++q)
       std::cout << "    " << std::left << std::setw(15) << sim::PropertyName(static_cast<sim::Property>(q))
                 << t.pass[static_cast<std::size_t>(q)] << " / " << t.checked[static_cast<std::size_t>(q)] << "\n";
