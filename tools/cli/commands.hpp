@@ -28,6 +28,7 @@ void RegisterFit(CLI::App& app, Registry& registry);
 void RegisterRender(CLI::App& app, Registry& registry);
 void RegisterCan(CLI::App& app, Registry& registry);
 void RegisterFaults(CLI::App& app, Registry& registry);
+void RegisterValidate(CLI::App& app, Registry& registry);
 
 inline void RegisterAll(CLI::App& app, Registry& registry) {
   RegisterSize(app, registry);
@@ -36,6 +37,7 @@ inline void RegisterAll(CLI::App& app, Registry& registry) {
   RegisterRender(app, registry);
   RegisterCan(app, registry);
   RegisterFaults(app, registry);
+  RegisterValidate(app, registry);
 }
 
 }  // namespace forcebot::cli
