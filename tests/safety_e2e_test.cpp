@@ -245,12 +245,12 @@ TEST(SafetyEndToEnd, LimitSwitchRecoveryJogsTheAxisOffItsSwitch) {
   controller.RequestReset();
   run(1, nullptr);
   EXPECT_EQ(controller.output().mode, SupervisorMode::kHeld) << "reset refused: the switch is pressed";
-  controller.RequestJog(0, +0.02);  // toward the switch
+  controller.RequestJog(forcebot::RigAxis{forcebot::Foot::kRight, forcebot::Axis::kX}, +0.02);  // toward the switch
   run(50, nullptr);
   EXPECT_EQ(controller.output().mode, SupervisorMode::kHeld);
   const double x0 = r.foot[0].x.position_m;
   EXPECT_NEAR(x0, prof.x.limits.max_m - 0.001, 0.001) << "did not move";
-  controller.RequestJog(0, -0.3);  // away, faster than the jog speed allows
+  controller.RequestJog(forcebot::RigAxis{forcebot::Foot::kRight, forcebot::Axis::kX}, -0.3);  // away, faster than the jog speed allows
   double max_v = 0, release_x = 0, z_min = 1e9;
   bool released = false, jogged = false;
   run(3000, [&](int) {

@@ -716,7 +716,7 @@ TEST(CanBackend, DirectionOffsetLimitsAndSensorAxesMapToTheRigFrame) {
   w.d(Foot::kLeft, AxisId::kX).SetDigitalInputs(cia402::kDiNegativeLimit);
   runtime::RigReadings r;
   runtime::RigCommands c;
-  c.axis[control::AxisIndex(control::kLeft, control::kAxisX)] = {0.1, true};
+  c.axis[RigAxis{forcebot::Foot::kLeft, Axis::kX}.Ordinal()] = {0.1, true};
   for (int k = 0; k < 20; ++k) {
     w.backend->Read(k * 0.001, r);
     w.backend->Write(k * 0.001, c);

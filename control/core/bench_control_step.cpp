@@ -34,11 +34,12 @@ std::vector<ControllerInput> RecordWalk(const ControllerParams& p, int n) {
   r.Activate();
   std::vector<ControllerInput> inputs;
   inputs.reserve(static_cast<std::size_t>(n));
-  int foot = kRight;
+  Foot foot = Foot::kRight;
   while (static_cast<int>(inputs.size()) < n) {
-    if (u.leg[0] == test::VirtualUser::Leg::kLoaded && u.leg[1] == test::VirtualUser::Leg::kLoaded) {
-      u.leg[static_cast<std::size_t>(foot)] = test::VirtualUser::Leg::kPull;
-      foot = 1 - foot;
+    if (u.leg[Foot::kRight] == test::VirtualUser::Leg::kLoaded &&
+        u.leg[Foot::kLeft] == test::VirtualUser::Leg::kLoaded) {
+      u.leg[foot] = test::VirtualUser::Leg::kPull;
+      foot = OtherFoot(foot);
     }
     u.Apply(r);
     r.Tick();
@@ -46,10 +47,10 @@ std::vector<ControllerInput> RecordWalk(const ControllerParams& p, int n) {
     ControllerInput rec = r.in;
     rec.t_s = r.t + p.period_s;
     rec.estop_heartbeat_t_s = std::floor(rec.t_s / 0.1 + 1e-9) * 0.1;
-    for (int f = 0; f < kNumFeet; ++f) {
-      rec.foot[static_cast<std::size_t>(f)].sensor_t_s = rec.t_s;
-      rec.foot[static_cast<std::size_t>(f)].force_x_N = r.fx_N[static_cast<std::size_t>(f)];
-      rec.foot[static_cast<std::size_t>(f)].force_z_N = r.fz_N[static_cast<std::size_t>(f)];
+    for (Foot f : kFeet) {
+      rec.foot[f].sensor_t_s = rec.t_s;
+      rec.foot[f].force_x_N = r.fx_N[f];
+      rec.foot[f].force_z_N = r.fz_N[f];
     }
     inputs.push_back(rec);
   }
@@ -72,7 +73,7 @@ void BM_ControlStep(benchmark::State& state) {
     in.activate_request = true;
     const ControllerOutput out = Step(p, s, in);
     benchmark::DoNotOptimize(out);
-    if (out.foot[kRight].heel_strike || out.foot[kLeft].heel_strike) heel_strikes += 1.0;
+    if (out.foot[Foot::kRight].heel_strike || out.foot[Foot::kLeft].heel_strike) heel_strikes += 1.0;
     if (++i == inputs.size()) {
       // The recording starts over: so does the controller (its state follows the recorded platforms again).
       i = 0;

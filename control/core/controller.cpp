@@ -51,10 +51,10 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
   const bool active = s.supervisor.mode == SupervisorMode::kActive;
 
   // Measurements as the laws see them: non-finite values read as 0 (the supervisor faults on them).
-  std::array<FootMeasurement, kNumFeet> m{};
-  for (int i = 0; i < kNumFeet; ++i) {
-    const FootMeasurement& r = in.foot[static_cast<std::size_t>(i)];
-    FootMeasurement& c = m[static_cast<std::size_t>(i)];
+  PerFoot<FootMeasurement> m{};
+  for (Foot k : kFeet) {
+    const FootMeasurement& r = in.foot[k];
+    FootMeasurement& c = m[k];
     c = r;
     c.force_x_N = Finite(r.force_x_N);
     c.force_z_N = Finite(r.force_z_N);
@@ -66,8 +66,7 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
 
   // 1. Gait phase. The ground a foot is judged against: stance, its virtual ground; swing, where it would land.
   GaitPairInput gin;
-  for (int i = 0; i < kNumFeet; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+  for (Foot k : kFeet) {
     GaitFootInput& g = gin.foot[k];
     g.force_z_N = m[k].force_z_N;
     g.z_m = m[k].z_m;
@@ -81,11 +80,10 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
 
   // 2. Heel strikes: the landing ground of step k (k counts heel strikes of both feet), and the slope from the
   //    fore / rear feet (each at its virtual ground: the striking foot where it landed, a stance foot its z_ref).
-  std::array<double, kNumFeet> landing_z{};
-  std::array<double, kNumFeet> foot_z{};
+  PerFoot<double> landing_z{};
+  PerFoot<double> foot_z{};
   bool any_strike = false;
-  for (int i = 0; i < kNumFeet; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+  for (Foot k : kFeet) {
     foot_z[k] = gait.foot[k].phase == Phase::kStance ? s.walking[k].z_ref_m : m[k].z_m;
     if (gait.foot[k].heel_strike) {
       landing_z[k] = NextGround(p, s, in.next_step_height_m, m[k].x_m);
@@ -94,21 +92,20 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
       any_strike = true;
     }
   }
-  const int fore = gait.fore_foot;
-  const int rear = fore == kRight ? kLeft : kRight;
+  const Foot fore = gait.fore_foot;
+  const Foot rear = OtherFoot(fore);
   SlopeInput slope_in;
   slope_in.heel_strike = any_strike;
-  slope_in.x_fore_m = m[static_cast<std::size_t>(fore)].x_m;
-  slope_in.z_fore_m = foot_z[static_cast<std::size_t>(fore)];
-  slope_in.x_rear_m = m[static_cast<std::size_t>(rear)].x_m;
-  slope_in.z_rear_m = foot_z[static_cast<std::size_t>(rear)];
+  slope_in.x_fore_m = m[fore].x_m;
+  slope_in.z_fore_m = foot_z[fore];
+  slope_in.x_rear_m = m[rear].x_m;
+  slope_in.z_rear_m = foot_z[rear];
   const SlopeOutput slope = Step(p.slope, s.slope, slope_in);
   out.slope = slope.slope;
 
   // 3. Walking speed (only while active; otherwise reset to 0), limited by the supervisor.
   SpeedEstimatorInput spin;
-  for (int i = 0; i < kNumFeet; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+  for (Foot k : kFeet) {
     spin.force_x_N[k] = m[k].force_x_N;
     spin.stance[k] = gait.foot[k].phase == Phase::kStance;
   }
@@ -121,8 +118,7 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
   // One belt for every stance foot, braked by the stance foot nearest the rear soft limit, so feet sharing the
   // weight never slide apart:  v_b = max(-v_walk, max_{stance i} -sqrt(2 a_b (x_i - x_min)))
   double belt_vx_mps = -walk_speed_mps;
-  for (int i = 0; i < kNumFeet; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+  for (Foot k : kFeet) {
     if (gait.foot[k].phase != Phase::kStance) continue;
     belt_vx_mps = std::max(belt_vx_mps, -BrakeSpeed(p.walking.brake_decel_mps2, m[k].x_m - p.walking.soft_limits.x_min_m));
   }
@@ -137,10 +133,10 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
   sup.activate_request = in.activate_request;
   sup.reset_request = in.reset_request;
   sup.stop_request = in.stop_request;
+  sup.jog_request = in.jog_request;
   sup.jog_axis = in.jog_axis;
   sup.jog_v_mps = in.jog_v_mps;
-  for (int i = 0; i < kNumFeet; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+  for (Foot k : kFeet) {
     const GaitFootOutput& g = gait.foot[k];
     WalkingFootInput w;
     w.phase = g.phase;
@@ -168,14 +164,14 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
     fo.ground_z_m = g.phase == Phase::kStance ? wo.z_ref_m : w.ground_z_m;
 
     const FootMeasurement& r = in.foot[k];  // the supervisor sees the raw measurements
-    SupervisorAxisInput& ax = sup.axis[static_cast<std::size_t>(AxisIndex(i, kAxisX))];
+    SupervisorAxisInput& ax = sup.axis[k][Axis::kX];
     ax.v_request_mps = wo.vx_cmd_mps;
     ax.x_m = r.x_m;
     ax.v_mps = r.vx_mps;
     ax.limit_min = r.limit_x_min;
     ax.limit_max = r.limit_x_max;
     ax.drive_fault = r.drive_fault_x;
-    SupervisorAxisInput& az = sup.axis[static_cast<std::size_t>(AxisIndex(i, kAxisZ))];
+    SupervisorAxisInput& az = sup.axis[k][Axis::kZ];
     az.v_request_mps = wo.vz_cmd_mps;
     az.x_m = r.z_m;
     az.v_mps = r.vz_mps;
@@ -190,11 +186,10 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
 
   // 5. The supervisor has the last word; what went out is fed back to the walking states (no wind-up).
   const SupervisorOutput so = Step(p.supervisor, s.supervisor, sup);
-  for (int i = 0; i < kNumFeet; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+  for (Foot k : kFeet) {
     FootOutput& fo = out.foot[k];
-    fo.vx_cmd_mps = so.v_cmd_mps[static_cast<std::size_t>(AxisIndex(i, kAxisX))];
-    fo.vz_cmd_mps = so.v_cmd_mps[static_cast<std::size_t>(AxisIndex(i, kAxisZ))];
+    fo.vx_cmd_mps = so.v_cmd_mps[k][Axis::kX];
+    fo.vz_cmd_mps = so.v_cmd_mps[k][Axis::kZ];
     AcceptCommand(s.walking[k], fo.vx_cmd_mps, fo.vz_cmd_mps);
   }
 
@@ -308,9 +303,9 @@ ControllerParams ParamsFromProfile(const profile::RigProfile& prof) {
   sp.sensor_max_force_N = safety.sensor_max_force_N;
   sp.command_timeout_s = safety.command_timeout_s;
   sp.vr_heartbeat_timeout_s = safety.vr_heartbeat_timeout_s;
-  for (int foot = 0; foot < kNumFeet; ++foot) {
-    sp.axis[static_cast<std::size_t>(AxisIndex(foot, kAxisX))] = lx;
-    sp.axis[static_cast<std::size_t>(AxisIndex(foot, kAxisZ))] = lz;
+  for (Foot f : kFeet) {
+    sp.axis[f][Axis::kX] = lx;
+    sp.axis[f][Axis::kZ] = lz;
   }
 
   // Terrain: flat at the profile's ground.

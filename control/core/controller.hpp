@@ -49,14 +49,15 @@ struct FootMeasurement {
 
 struct ControllerInput {
   double t_s = 0.0;
-  std::array<FootMeasurement, kNumFeet> foot{};  // [kRight], [kLeft]
+  PerFoot<FootMeasurement> foot{};
   double estop_heartbeat_t_s = 0.0;  // time of the last E-stop heartbeat (NaN: none yet)
   bool estop_pressed = false;
   Health io;                         // the backend's I/O: a fault (bus off, node lost) names its cause
   bool activate_request = false;
   bool reset_request = false;
   StopCause stop_request = StopCause::kNone;  // a stop request (operator, signal, end of run, VR)
-  int jog_axis = -1;                 // limit-switch recovery request (supervisor.hpp): axis 0..3, -1 none
+  bool jog_request = false;          // limit-switch recovery request (supervisor.hpp) for jog_axis
+  RigAxis jog_axis{};
   double jog_v_mps = 0.0;            // ... requested velocity (away from the pressed switch)
   // Optional (VR): height above terrain.ground_z_m of the next step landed; NaN: from the terrain table.
   double next_step_height_m = std::numeric_limits<double>::quiet_NaN();
@@ -79,7 +80,7 @@ struct FootOutput {
 };
 
 struct ControllerOutput {
-  std::array<FootOutput, kNumFeet> foot{};
+  PerFoot<FootOutput> foot{};
   Support support = Support::kDouble;
   double walk_speed_mps = 0.0;   // user's speed, >= 0 forward
   double platform_vx_mps = 0.0;  // the stance slide, the belt (-walk speed while active, braked at the rear limit)
@@ -100,7 +101,7 @@ struct ControllerOutput {
 
 struct ControllerState {
   GaitPairState gait;
-  std::array<WalkingFootState, kNumFeet> walking{};
+  PerFoot<WalkingFootState> walking{};
   SpeedEstimatorState speed;
   SlopeState slope;
   TravelState travel;

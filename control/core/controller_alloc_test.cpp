@@ -66,14 +66,14 @@ TEST(ControllerAlloc, TenThousandStepsAllocateNothing) {
   u.push_x_N = -15.0;
   r.Activate();
   long steps = 0, strikes = 0, stops = 0;
-  int foot = kRight;
+  Foot foot = Foot::kRight;
   double next_step_t = 0.2;
   g_news = 0;
   while (steps < 10000) {
-    if (r.t >= next_step_t && u.leg[0] == test::VirtualUser::Leg::kLoaded &&
-        u.leg[1] == test::VirtualUser::Leg::kLoaded) {
-      u.leg[static_cast<std::size_t>(foot)] = test::VirtualUser::Leg::kPull;
-      foot = 1 - foot;
+    if (r.t >= next_step_t && u.leg[Foot::kRight] == test::VirtualUser::Leg::kLoaded &&
+        u.leg[Foot::kLeft] == test::VirtualUser::Leg::kLoaded) {
+      u.leg[foot] = test::VirtualUser::Leg::kPull;
+      foot = OtherFoot(foot);
     }
     if (steps == 7000) r.in.estop_pressed = true;  // a safe stop ...
     if (steps == 7001) r.in.estop_pressed = false;

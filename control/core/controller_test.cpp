@@ -66,8 +66,8 @@ TEST(Controller, ParamsFromProfileMapsTheProfile) {
   EXPECT_DOUBLE_EQ(p.walking.soft_limits.x_min_m, -0.47);
   EXPECT_DOUBLE_EQ(p.walking.soft_limits.x_max_m, 0.47);
   EXPECT_DOUBLE_EQ(p.walking.soft_limits.z_min_m, 0.02);
-  EXPECT_DOUBLE_EQ(p.supervisor.axis[AxisIndex(kLeft, kAxisX)].soft_max_m, 0.47);
-  EXPECT_DOUBLE_EQ(p.supervisor.axis[AxisIndex(kLeft, kAxisZ)].hard_max_m, 0.5);
+  EXPECT_DOUBLE_EQ(p.supervisor.axis[Foot::kLeft][Axis::kX].soft_max_m, 0.47);
+  EXPECT_DOUBLE_EQ(p.supervisor.axis[Foot::kLeft][Axis::kZ].hard_max_m, 0.5);
   EXPECT_EQ(p.walking.brake_decel_mps2, 4.0);
   EXPECT_EQ(p.supervisor.stop_decel_mps2, 4.0);
   EXPECT_EQ(p.supervisor.estop_missed_periods, 3);
@@ -125,11 +125,11 @@ TEST(Controller, AStandingUserIsHeldOnTheGroundAndBothFeetSlideTogether) {
   ASSERT_EQ(r.out.mode, SupervisorMode::kActive);
   u.Stand(r, 0.5);
   EXPECT_EQ(r.out.support, Support::kDouble);
-  EXPECT_EQ(r.out.foot[kRight].vx_cmd_mps, r.out.foot[kLeft].vx_cmd_mps);  // double stance: one belt
-  EXPECT_DOUBLE_EQ(r.out.foot[kRight].vx_cmd_mps, -0.4);
+  EXPECT_EQ(r.out.foot[Foot::kRight].vx_cmd_mps, r.out.foot[Foot::kLeft].vx_cmd_mps);  // double stance: one belt
+  EXPECT_DOUBLE_EQ(r.out.foot[Foot::kRight].vx_cmd_mps, -0.4);
   EXPECT_DOUBLE_EQ(r.out.walk_speed_mps, 0.4);
-  for (int i = 0; i < kNumFeet; ++i) {
-    EXPECT_NEAR(r.Foot(i).z_m, 0.1, 1e-3);
+  for (Foot i : kFeet) {
+    EXPECT_NEAR(r.Measured(i).z_m, 0.1, 1e-3);
     EXPECT_NEAR(r.out.foot[i].vz_cmd_mps, 0.0, 1e-3);
   }
   // Travel: 0.4 m/s for 0.5 s, reported positive forward.
@@ -137,10 +137,10 @@ TEST(Controller, AStandingUserIsHeldOnTheGroundAndBothFeetSlideTogether) {
   // Standing on, the feet reach the rear of the workspace: the belt brakes to a stop at the soft limit (no fault),
   // both feet together.
   u.Stand(r, 2.0);
-  EXPECT_EQ(r.out.foot[kRight].vx_cmd_mps, r.out.foot[kLeft].vx_cmd_mps);
-  EXPECT_NEAR(r.Foot(kRight).x_m, r.p.walking.soft_limits.x_min_m, 0.005);
-  EXPECT_GE(r.Foot(kRight).x_m, r.p.walking.soft_limits.x_min_m - 1e-3);  // the 4 ms servo lag
-  EXPECT_NEAR(r.out.foot[kRight].vx_cmd_mps, 0.0, 0.01);
+  EXPECT_EQ(r.out.foot[Foot::kRight].vx_cmd_mps, r.out.foot[Foot::kLeft].vx_cmd_mps);
+  EXPECT_NEAR(r.Measured(Foot::kRight).x_m, r.p.walking.soft_limits.x_min_m, 0.005);
+  EXPECT_GE(r.Measured(Foot::kRight).x_m, r.p.walking.soft_limits.x_min_m - 1e-3);  // the 4 ms servo lag
+  EXPECT_NEAR(r.out.foot[Foot::kRight].vx_cmd_mps, 0.0, 0.01);
   EXPECT_EQ(r.out.fault, FaultCode::kNone);
 }
 
@@ -152,35 +152,35 @@ TEST(Controller, AScriptedWalkAlternatesPhasesWithTimedEvents) {
   int strikes = 0, toe_offs = 0;
   double last_toe_off_t = -1.0;
   for (int n = 0; n < 6; ++n) {
-    const int foot = n % 2 == 0 ? kRight : kLeft;
-    u.leg[static_cast<std::size_t>(foot)] = VirtualUser::Leg::kPull;
+    const Foot foot = n % 2 == 0 ? Foot::kRight : Foot::kLeft;
+    u.leg[foot] = VirtualUser::Leg::kPull;
     bool struck = false;
     for (int k = 0; k < 3000 && !struck; ++k) {
       u.Apply(r);
       r.Tick();
-      const FootOutput& o = r.out.foot[static_cast<std::size_t>(foot)];
+      const FootOutput& o = r.out.foot[foot];
       if (o.toe_off) {
         ++toe_offs;
         last_toe_off_t = o.event_t_s;
         EXPECT_NEAR(o.event_t_s - o.onset_t_s, r.p.gait.debounce_s, 1e-9);
-        EXPECT_EQ(r.out.support, foot == kRight ? Support::kLeftOnly : Support::kRightOnly);
+        EXPECT_EQ(r.out.support, foot == Foot::kRight ? Support::kLeftOnly : Support::kRightOnly);
       }
       if (o.heel_strike) {
         struck = true;
         ++strikes;
         EXPECT_GT(o.event_t_s, last_toe_off_t);
         EXPECT_EQ(r.out.support, Support::kDouble);
-        EXPECT_NEAR(r.Foot(foot).z_m, 0.1, r.p.gait.ground_contact_tolerance_m);
+        EXPECT_NEAR(r.Measured(foot).z_m, 0.1, r.p.gait.ground_contact_tolerance_m);
       }
       // Never the two platforms apart in double stance, once the heel-strike slew (<= 1.4 m/s at 20 m/s^2,
       // 70 ms) is over.
-      if (r.out.support == Support::kDouble && r.out.foot[kRight].time_in_phase_s > 0.075 &&
-          r.out.foot[kLeft].time_in_phase_s > 0.075) {
-        ASSERT_EQ(r.out.foot[kRight].vx_cmd_mps, r.out.foot[kLeft].vx_cmd_mps);
+      if (r.out.support == Support::kDouble && r.out.foot[Foot::kRight].time_in_phase_s > 0.075 &&
+          r.out.foot[Foot::kLeft].time_in_phase_s > 0.075) {
+        ASSERT_EQ(r.out.foot[Foot::kRight].vx_cmd_mps, r.out.foot[Foot::kLeft].vx_cmd_mps);
       }
     }
     ASSERT_TRUE(struck) << "step " << n;
-    u.leg[static_cast<std::size_t>(foot)] = VirtualUser::Leg::kLoaded;
+    u.leg[foot] = VirtualUser::Leg::kLoaded;
     u.Stand(r, 0.15);
   }
   EXPECT_EQ(strikes, 6);
@@ -200,13 +200,13 @@ TEST(Controller, UnevenTerrainReachesEachStepsHeight) {
   r.Activate();
   u.Stand(r, 0.2);
   for (int n = 0; n < 6; ++n) {
-    const int foot = n % 2 == 0 ? kRight : kLeft;
+    const Foot foot = n % 2 == 0 ? Foot::kRight : Foot::kLeft;
     ASSERT_TRUE(u.TakeStep(r, foot)) << "step " << n;
-    EXPECT_NEAR(r.out.foot[static_cast<std::size_t>(foot)].ground_z_m, 0.1 + heights[n], 1e-12);
+    EXPECT_NEAR(r.out.foot[foot].ground_z_m, 0.1 + heights[n], 1e-12);
     u.Stand(r, 0.3);
     // Commanded height reached within 5 mm while the foot is in stance.
-    EXPECT_NEAR(r.Foot(foot).z_m, 0.1 + heights[n], 0.005) << "step " << n;
-    EXPECT_EQ(r.out.foot[static_cast<std::size_t>(foot)].phase, Phase::kStance);
+    EXPECT_NEAR(r.Measured(foot).z_m, 0.1 + heights[n], 0.005) << "step " << n;
+    EXPECT_EQ(r.out.foot[foot].phase, Phase::kStance);
   }
   EXPECT_EQ(r.out.fault, FaultCode::kNone) << FaultName(FirstFault(r.out.latched_mask));
   EXPECT_EQ(r.out.slope, 0.0);  // the paper's uneven case: no vertical compensation
@@ -219,13 +219,13 @@ TEST(Controller, AStepHeightFromVrOverridesTheTerrain) {
   r.Activate();
   u.Stand(r, 0.2);
   r.in.next_step_height_m = 0.05;  // the VR says: the next step lands 5 cm up
-  ASSERT_TRUE(u.TakeStep(r, kRight));
-  EXPECT_NEAR(r.out.foot[kRight].ground_z_m, 0.15, 1e-12);
+  ASSERT_TRUE(u.TakeStep(r, Foot::kRight));
+  EXPECT_NEAR(r.out.foot[Foot::kRight].ground_z_m, 0.15, 1e-12);
   r.in.next_step_height_m = std::numeric_limits<double>::quiet_NaN();  // back to the (flat) terrain
   u.Stand(r, 0.3);
-  EXPECT_NEAR(r.Foot(kRight).z_m, 0.15, 0.005);
-  ASSERT_TRUE(u.TakeStep(r, kLeft));
-  EXPECT_NEAR(r.out.foot[kLeft].ground_z_m, 0.1, 1e-12);
+  EXPECT_NEAR(r.Measured(Foot::kRight).z_m, 0.15, 0.005);
+  ASSERT_TRUE(u.TakeStep(r, Foot::kLeft));
+  EXPECT_NEAR(r.out.foot[Foot::kLeft].ground_z_m, 0.1, 1e-12);
 }
 
 TEST(Controller, SlopeTerrainEstimatesTheSlopeAndClimbs) {
@@ -238,7 +238,7 @@ TEST(Controller, SlopeTerrainEstimatesTheSlopeAndClimbs) {
   u.Stand(r, 0.2);
   std::vector<double> estimates;
   for (int n = 0; n < 10; ++n) {
-    const int foot = n % 2 == 0 ? kRight : kLeft;
+    const Foot foot = n % 2 == 0 ? Foot::kRight : Foot::kLeft;
     ASSERT_TRUE(u.TakeStep(r, foot)) << "step " << n;
     estimates.push_back(r.out.slope);
     u.Stand(r, 0.1);
@@ -247,11 +247,11 @@ TEST(Controller, SlopeTerrainEstimatesTheSlopeAndClimbs) {
   // The estimate converges to the terrain's slope (the first steps start from flat).
   EXPECT_NEAR(estimates.back(), m, 0.02 * m);
   // Stance platforms slide along it: v_z = m v_x.
-  EXPECT_NEAR(r.out.foot[kRight].vz_cmd_mps, r.out.slope * r.out.foot[kRight].vx_cmd_mps, 0.01);
+  EXPECT_NEAR(r.out.foot[Foot::kRight].vz_cmd_mps, r.out.slope * r.out.foot[Foot::kRight].vx_cmd_mps, 0.01);
   // Travel: up as much as the slope says, within 10 %, measured over the second half of the walk.
   const double x0 = r.out.travel_x_m, z0 = r.out.travel_z_m;
   for (int n = 0; n < 6; ++n) {
-    ASSERT_TRUE(u.TakeStep(r, n % 2 == 0 ? kRight : kLeft));
+    ASSERT_TRUE(u.TakeStep(r, n % 2 == 0 ? Foot::kRight : Foot::kLeft));
     u.Stand(r, 0.1);
   }
   const double dx = r.out.travel_x_m - x0, dz = r.out.travel_z_m - z0;
@@ -274,7 +274,7 @@ TEST(Controller, DynamicSpeedFollowsThePushAndStopsWhenTheUserStands) {
   u.push_x_N = -20.0;
   double peak = 0.0;
   for (int n = 0; n < 6; ++n) {
-    ASSERT_TRUE(u.TakeStep(r, n % 2 == 0 ? kRight : kLeft));
+    ASSERT_TRUE(u.TakeStep(r, n % 2 == 0 ? Foot::kRight : Foot::kLeft));
     peak = std::max(peak, r.out.walk_speed_mps);
   }
   EXPECT_GT(peak, 0.3);
@@ -284,7 +284,7 @@ TEST(Controller, DynamicSpeedFollowsThePushAndStopsWhenTheUserStands) {
   u.Stand(r, 4.0);
   EXPECT_LT(r.out.walk_speed_mps, 0.01);
   EXPECT_TRUE(r.out.standing);
-  EXPECT_NEAR(r.out.foot[kRight].vx_cmd_mps, 0.0, 0.01);
+  EXPECT_NEAR(r.out.foot[Foot::kRight].vx_cmd_mps, 0.0, 0.01);
   EXPECT_EQ(r.out.fault, FaultCode::kNone) << FaultName(FirstFault(r.out.latched_mask));
 }
 
@@ -294,13 +294,13 @@ TEST(Controller, EstopStopsAndHoldsTheUserAndTravelStops) {
   r.Activate();
   u.Stand(r, 0.2);
   // Mid-swing of the right foot.
-  u.leg[kRight] = VirtualUser::Leg::kPull;
+  u.leg[Foot::kRight] = VirtualUser::Leg::kPull;
   for (int k = 0; k < 250; ++k) {
     u.Apply(r);
     r.Tick();
   }
-  ASSERT_EQ(r.out.foot[kRight].phase, Phase::kSwing);
-  const double z_before = r.Foot(kRight).z_m;
+  ASSERT_EQ(r.out.foot[Foot::kRight].phase, Phase::kSwing);
+  const double z_before = r.Measured(Foot::kRight).z_m;
   const double travel_before = r.out.travel_x_m;
   r.in.estop_pressed = true;
   u.Apply(r);
@@ -319,7 +319,7 @@ TEST(Controller, EstopStopsAndHoldsTheUserAndTravelStops) {
     EXPECT_EQ(f.vz_cmd_mps, 0.0);
   }
   // The swing foot was held in the air (it stopped within the ramp's braking distance, it did not drop).
-  EXPECT_GT(r.Foot(kRight).z_m, z_before - 0.01);
+  EXPECT_GT(r.Measured(Foot::kRight).z_m, z_before - 0.01);
   EXPECT_NEAR(r.out.travel_x_m, travel_before, 0.4 * 0.002 + 1e-9);
   EXPECT_EQ(r.out.fault, FaultCode::kEstopPressed);
   // Reset (the cause is gone) and activate: walking resumes.
@@ -338,11 +338,11 @@ TEST(Controller, BadSensorDataFaultsWithoutPoisoningTheCommands) {
   VirtualUser u;
   r.Activate();
   u.Stand(r, 0.2);
-  r.fz_N[kLeft] = std::numeric_limits<double>::quiet_NaN();
+  r.fz_N[Foot::kLeft] = std::numeric_limits<double>::quiet_NaN();
   r.Tick();
   EXPECT_EQ(r.out.fault, FaultCode::kSensorInvalid);
   for (int k = 0; k < 200; ++k) {
-    r.fz_N[kLeft] = std::numeric_limits<double>::quiet_NaN();
+    r.fz_N[Foot::kLeft] = std::numeric_limits<double>::quiet_NaN();
     r.Tick();
     for (const FootOutput& f : r.out.foot) {
       ASSERT_TRUE(std::isfinite(f.vx_cmd_mps));
@@ -357,8 +357,8 @@ TEST(Controller, BadSensorDataFaultsWithoutPoisoningTheCommands) {
   ASSERT_EQ(q.out.mode, SupervisorMode::kActive);
   ControllerInput in = q.in;
   in.t_s = q.t + q.p.period_s;
-  in.foot[kLeft].sensor_t_s = in.t_s;
-  in.foot[kRight].sensor_t_s = in.t_s - 0.006;
+  in.foot[Foot::kLeft].sensor_t_s = in.t_s;
+  in.foot[Foot::kRight].sensor_t_s = in.t_s - 0.006;
   const ControllerOutput o = Step(q.p, q.s, in);
   EXPECT_EQ(o.fault, FaultCode::kSensorStale);
 }

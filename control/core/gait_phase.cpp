@@ -110,25 +110,25 @@ void ResetPair(GaitPairState& s, Phase phase, double t_s) noexcept {
 // support = {R in stance} x {L in stance} -> none / right / left / double.
 GaitPairOutput Step(const GaitParams& p, GaitPairState& s, const GaitPairInput& in, double dt_s) noexcept {
   GaitPairOutput out;
-  std::array<GaitEvents, kNumFeet> ev{};
-  for (int i = 0; i < kNumFeet; ++i) ev[i] = UpdateConditions(p, s.foot[i], in.foot[i], dt_s);
+  PerFoot<GaitEvents> ev{};
+  for (Foot f : kFeet) ev[f] = UpdateConditions(p, s.foot[f], in.foot[f], dt_s);
   if (p.keep_last_stance_foot) {
-    std::array<bool, kNumFeet> stance_after{};
-    for (int i = 0; i < kNumFeet; ++i) stance_after[i] = NextPhase(s.foot[i].phase, ev[i]) == Phase::kStance;
-    if (!stance_after[kRight] && !stance_after[kLeft]) {
-      for (int i = 0; i < kNumFeet; ++i) {
-        if (s.foot[i].phase == Phase::kStance && ev[i].lift) {
-          ev[i].lift = false;
+    PerFoot<bool> stance_after{};
+    for (Foot f : kFeet) stance_after[f] = NextPhase(s.foot[f].phase, ev[f]) == Phase::kStance;
+    if (!stance_after[Foot::kRight] && !stance_after[Foot::kLeft]) {
+      for (Foot f : kFeet) {
+        if (s.foot[f].phase == Phase::kStance && ev[f].lift) {
+          ev[f].lift = false;
           out.toe_off_held = true;
         }
       }
     }
   }
-  for (int i = 0; i < kNumFeet; ++i) out.foot[i] = Apply(s.foot[i], ev[i], in.foot[i].t_s);
-  const bool r = out.foot[kRight].phase == Phase::kStance;
-  const bool l = out.foot[kLeft].phase == Phase::kStance;
+  for (Foot f : kFeet) out.foot[f] = Apply(s.foot[f], ev[f], in.foot[f].t_s);
+  const bool r = out.foot[Foot::kRight].phase == Phase::kStance;
+  const bool l = out.foot[Foot::kLeft].phase == Phase::kStance;
   out.support = r ? (l ? Support::kDouble : Support::kRightOnly) : (l ? Support::kLeftOnly : Support::kNone);
-  out.fore_foot = in.foot[kLeft].x_m > in.foot[kRight].x_m ? kLeft : kRight;
+  out.fore_foot = in.foot[Foot::kLeft].x_m > in.foot[Foot::kRight].x_m ? Foot::kLeft : Foot::kRight;
   return out;
 }
 

@@ -102,17 +102,17 @@ inline const char* SupportName(Support s) noexcept {
 }
 
 struct GaitPairState {
-  std::array<GaitFootState, kNumFeet> foot{};
+  PerFoot<GaitFootState> foot{};
 };
 
 struct GaitPairInput {
-  std::array<GaitFootInput, kNumFeet> foot{};
+  PerFoot<GaitFootInput> foot{};
 };
 
 struct GaitPairOutput {
-  std::array<GaitFootOutput, kNumFeet> foot{};
+  PerFoot<GaitFootOutput> foot{};
   Support support = Support::kDouble;
-  int fore_foot = kRight;  // the foot with the larger x (ties: right)
+  Foot fore_foot = Foot::kRight;  // the foot with the larger x (ties: right)
   bool toe_off_held = false;  // keep_last_stance_foot held a confirmed toe-off back this step
 };
 

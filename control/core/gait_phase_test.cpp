@@ -36,11 +36,11 @@ TEST(GaitPhase, NextPhaseOverEveryStateAndEvent) {
   }
 }
 
-struct Foot {
+struct OneFoot {
   GaitParams p;
   GaitFootState s;
   double t = 0.0;
-  explicit Foot(Phase start) { ResetFoot(s, start, 0.0); }
+  explicit OneFoot(Phase start) { ResetFoot(s, start, 0.0); }
   GaitFootOutput Run(double fz, double z, double seconds, int* changes = nullptr) {
     GaitFootOutput o;
     const int n = static_cast<int>(std::lround(seconds / kT));
@@ -56,7 +56,7 @@ struct Foot {
 };
 
 TEST(GaitPhase, ToeOffNeedsAnUpwardPullHeldForTheDebounceTime) {
-  Foot f(Phase::kStance);
+  OneFoot f(Phase::kStance);
   f.Run(-400.0, kGround, 0.5);
   EXPECT_EQ(f.s.phase, Phase::kStance);
   // Below the threshold (29 N up): stays in stance however long.
@@ -74,7 +74,7 @@ TEST(GaitPhase, ToeOffNeedsAnUpwardPullHeldForTheDebounceTime) {
 }
 
 TEST(GaitPhase, ShortSpikesAndBrokenConditionsDoNotChangeThePhase) {
-  Foot f(Phase::kStance);
+  OneFoot f(Phase::kStance);
   int changes = 0;
   // 100 N pulls of 15 ms every 30 ms, falling back to the weight in between: never 20 ms unbroken.
   for (int i = 0; i < 30; ++i) {
@@ -94,7 +94,7 @@ TEST(GaitPhase, HysteresisKeepsANoisyForceNearTheThresholdFromChattering) {
   std::vector<double> force(2000);
   for (double& x : force) x = 30.0 + u(rng);
   auto run = [&](double hysteresis_N, double& toe_off_t) {
-    Foot f(Phase::kStance);
+    OneFoot f(Phase::kStance);
     f.p.force_hysteresis_N = hysteresis_N;
     int changes = 0;
     toe_off_t = -1.0;
@@ -112,7 +112,7 @@ TEST(GaitPhase, HysteresisKeepsANoisyForceNearTheThresholdFromChattering) {
   EXPECT_TRUE(t_none < 0.0 || t_none > t_hyst + 0.05) << "no-hysteresis toe-off at " << t_none;
 
   // Heel strike: a load hovering at 60 +- 4 N at ground height, in swing: one strike, no chatter back.
-  Foot g(Phase::kSwing);
+  OneFoot g(Phase::kSwing);
   int changes = 0;
   for (double x : force) g.Run(-(x + 30.0), kGround, kT, &changes);
   EXPECT_EQ(changes, 1);
@@ -121,7 +121,7 @@ TEST(GaitPhase, HysteresisKeepsANoisyForceNearTheThresholdFromChattering) {
 
 TEST(GaitPhase, HeelStrikeIsConfirmedByLoadAtGroundHeight) {
   // Loaded but above the ground (5 cm): no strike.
-  Foot f(Phase::kSwing);
+  OneFoot f(Phase::kSwing);
   f.Run(-300.0, kGround + 0.05, 0.5);
   EXPECT_EQ(f.s.phase, Phase::kSwing);
   // At the ground but lightly loaded (40 N): no strike.
@@ -137,7 +137,7 @@ TEST(GaitPhase, HeelStrikeIsConfirmedByLoadAtGroundHeight) {
 }
 
 TEST(GaitPhase, GroundContactHasHeightHysteresis) {
-  Foot f(Phase::kSwing);
+  OneFoot f(Phase::kSwing);
   f.Run(0.0, kGround + 0.0049, 0.01);
   EXPECT_TRUE(f.s.at_ground);
   f.Run(0.0, kGround + 0.009, 0.01);  // tolerance 5 mm + hysteresis 5 mm: still at ground
@@ -155,11 +155,11 @@ TEST(GaitPhase, GroundContactHasHeightHysteresis) {
 
 TEST(GaitPhase, UnloadToeOffIsOptional) {
   // Off (default): a foot that is merely unloaded stays in stance.
-  Foot off(Phase::kStance);
+  OneFoot off(Phase::kStance);
   off.Run(-5.0, kGround, 0.5);
   EXPECT_EQ(off.s.phase, Phase::kStance);
   // On at 20 N: the load falling below 20 N for the debounce time starts swing without a pull.
-  Foot on(Phase::kStance);
+  OneFoot on(Phase::kStance);
   on.p.toe_off_unload_force_N = 20.0;
   on.Run(-300.0, kGround, 0.2);
   EXPECT_EQ(on.s.phase, Phase::kStance);
@@ -176,10 +176,10 @@ GaitPairOutput RunPair(const GaitParams& p, GaitPairState& s, double& t, double 
   for (int k = 0; k < n; ++k) {
     t += kT;
     GaitPairInput in;
-    in.foot[kRight] = GaitFootInput{fz_r, z_r, kGround, x_r, t};
-    in.foot[kLeft] = GaitFootInput{fz_l, z_l, kGround, x_l, t};
+    in.foot[Foot::kRight] = GaitFootInput{fz_r, z_r, kGround, x_r, t};
+    in.foot[Foot::kLeft] = GaitFootInput{fz_l, z_l, kGround, x_l, t};
     o = Step(p, s, in, kT);
-    if (toe_offs) *toe_offs += o.foot[kRight].toe_off + o.foot[kLeft].toe_off;
+    if (toe_offs) *toe_offs += o.foot[Foot::kRight].toe_off + o.foot[Foot::kLeft].toe_off;
   }
   return o;
 }
@@ -191,12 +191,12 @@ TEST(GaitPhase, PairReportsSupportAndForeFoot) {
   double t = 0.0;
   GaitPairOutput o = RunPair(p, s, t, -350.0, -350.0, kGround, kGround, 0.2, -0.2, 0.1);
   EXPECT_EQ(o.support, Support::kDouble);
-  EXPECT_EQ(o.fore_foot, kRight);
+  EXPECT_EQ(o.fore_foot, Foot::kRight);
   o = RunPair(p, s, t, 40.0, -700.0, kGround, kGround, 0.2, -0.2, 0.05);  // right pulls up
   EXPECT_EQ(o.support, Support::kLeftOnly);
-  EXPECT_EQ(o.foot[kRight].phase, Phase::kSwing);
+  EXPECT_EQ(o.foot[Foot::kRight].phase, Phase::kSwing);
   o = RunPair(p, s, t, 0.0, -700.0, kGround + 0.1, kGround, -0.3, 0.1, 0.05);  // right swings past the left
-  EXPECT_EQ(o.fore_foot, kLeft);
+  EXPECT_EQ(o.fore_foot, Foot::kLeft);
   o = RunPair(p, s, t, -700.0, 40.0, kGround + 0.1, kGround, -0.3, 0.1, 0.05);  // left lifts, right in the air
   EXPECT_EQ(o.support, Support::kNone);
   o = RunPair(p, s, t, -700.0, 0.0, kGround, kGround + 0.1, 0.3, -0.1, 0.05);
@@ -210,18 +210,18 @@ TEST(GaitPhase, KeepLastStanceFootHoldsAToeOffUntilTheOtherFootLands) {
   ResetPair(s, Phase::kStance, 0.0);
   double t = 0.0;
   RunPair(p, s, t, 40.0, -700.0, kGround, kGround, 0.0, 0.0, 0.05);  // right goes to swing
-  ASSERT_EQ(s.foot[kRight].phase, Phase::kSwing);
+  ASSERT_EQ(s.foot[Foot::kRight].phase, Phase::kSwing);
   // The left (the only stance foot) pulls while the right is in the air: held in stance.
   GaitPairOutput o = RunPair(p, s, t, 0.0, 40.0, kGround + 0.1, kGround, 0.0, 0.0, 0.2);
-  EXPECT_EQ(o.foot[kLeft].phase, Phase::kStance);
+  EXPECT_EQ(o.foot[Foot::kLeft].phase, Phase::kStance);
   EXPECT_TRUE(o.toe_off_held);
   // The right lands (load at ground); after its debounce both are in stance for a step, and the held left toe-off
   // goes on the following step.
   int toe_offs = 0;
   o = RunPair(p, s, t, -300.0, 40.0, kGround, kGround, 0.0, 0.0, 0.021, &toe_offs);
-  EXPECT_EQ(o.foot[kRight].phase, Phase::kStance);
+  EXPECT_EQ(o.foot[Foot::kRight].phase, Phase::kStance);
   o = RunPair(p, s, t, -300.0, 40.0, kGround, kGround, 0.0, 0.0, 0.001, &toe_offs);
-  EXPECT_EQ(o.foot[kLeft].phase, Phase::kSwing);
+  EXPECT_EQ(o.foot[Foot::kLeft].phase, Phase::kSwing);
   EXPECT_EQ(toe_offs, 1);
   // Without the option the same pull does leave no foot in stance.
   GaitParams q;
@@ -237,7 +237,7 @@ TEST(GaitPhase, KeepLastStanceFootHoldsAToeOffUntilTheOtherFootLands) {
 // (f_z = -GRF_y), platform at ground height (a treadmill). Real GRF has no pull, so the unload toe-off is on
 // (20 N). Truth: GRF_y > 20 N (data/mocap/SOURCE.md's onset).
 struct TrialEvents {
-  std::vector<double> on[2], off[2];
+  PerFoot<std::vector<double>> on, off;
 };
 
 TEST(GaitPhase, RealTreadmillGrfAgreesWithTheForcePlateTruth) {
@@ -251,20 +251,20 @@ TEST(GaitPhase, RealTreadmillGrfAgreesWithTheForcePlateTruth) {
     std::mt19937 rng(3);
     std::normal_distribution<double> noise(0.0, noise_N > 0 ? noise_N : 1.0);
     TrialEvents truth, got;
-    bool prev_truth[2] = {true, true};
-    Phase prev_phase[2] = {Phase::kStance, Phase::kStance};
+    PerFoot<bool> prev_truth{{true, true}};
+    PerFoot<Phase> prev_phase{{Phase::kStance, Phase::kStance}};
     int agree = 0, total = 0;
     const double t_end = grf.back().t_s;
     for (int k = 1; k * kT <= t_end; ++k) {
       const double t = k * kT;
       const test::GrfSample g = test::GrfAt(grf, t);
       GaitPairInput in;
-      for (int i = 0; i < 2; ++i) {
+      for (Foot i : kFeet) {
         const double n = noise_N > 0 ? noise(rng) : 0.0;
         in.foot[i] = GaitFootInput{-(g.fy_N[i] + n), kGround, kGround, 0.0, t};
       }
       const GaitPairOutput o = Step(p, s, in, kT);
-      for (int i = 0; i < 2; ++i) {
+      for (Foot i : kFeet) {
         const bool tr = g.fy_N[i] > 20.0;
         if (tr != prev_truth[i]) (tr ? truth.on[i] : truth.off[i]).push_back(t);
         prev_truth[i] = tr;
@@ -279,25 +279,25 @@ TEST(GaitPhase, RealTreadmillGrfAgreesWithTheForcePlateTruth) {
     const double agreement = static_cast<double>(agree) / total;
     std::printf("subject01 GRF, noise %.0f N: phase agreement %.4f\n", noise_N, agreement);
     EXPECT_GE(agreement, 0.95) << "noise " << noise_N;
-    for (int i = 0; i < 2; ++i) {
+    for (Foot i : kFeet) {
       // The trial: right heel strikes at 0.618, 1.853 s, left at 1.247, 2.460 s (data/mocap/SOURCE.md).
-      ASSERT_EQ(got.on[i].size(), truth.on[i].size()) << "foot " << i << " noise " << noise_N;
-      ASSERT_EQ(got.off[i].size(), truth.off[i].size()) << "foot " << i << " noise " << noise_N;
+      ASSERT_EQ(got.on[i].size(), truth.on[i].size()) << FootName(i) << " noise " << noise_N;
+      ASSERT_EQ(got.off[i].size(), truth.off[i].size()) << FootName(i) << " noise " << noise_N;
       for (std::size_t e = 0; e < truth.on[i].size(); ++e) {
         const double lag = got.on[i][e] - truth.on[i][e];
-        std::printf("  foot %d heel strike at %.3f s (truth %.3f s): lag %.1f ms\n", i, got.on[i][e], truth.on[i][e],
+        std::printf("  %s foot heel strike at %.3f s (truth %.3f s): lag %.1f ms\n", FootName(i), got.on[i][e], truth.on[i][e],
                     1e3 * lag);
         EXPECT_GE(lag, 0.020 - 1e-9);  // never before the debounce
-        EXPECT_LE(lag, 0.045) << "heel strike lag, foot " << i;
+        EXPECT_LE(lag, 0.045) << "heel strike lag, " << FootName(i);
       }
       for (std::size_t e = 0; e < truth.off[i].size(); ++e) {
         const double lag = got.off[i][e] - truth.off[i][e];
         EXPECT_GE(lag, 0.0);
-        EXPECT_LE(lag, 0.045) << "toe-off lag, foot " << i;
+        EXPECT_LE(lag, 0.045) << "toe-off lag, " << FootName(i);
       }
     }
-    EXPECT_EQ(truth.on[kRight].size(), 2u);
-    EXPECT_EQ(truth.on[kLeft].size(), 2u);
+    EXPECT_EQ(truth.on[Foot::kRight].size(), 2u);
+    EXPECT_EQ(truth.on[Foot::kLeft].size(), 2u);
   }
   // Without the unload option the real (pull-free) GRF never starts a swing: the paper's rule needs the user to
   // pull the platform up, which is why the push-off assist and the unload toe-off exist.
@@ -308,9 +308,9 @@ TEST(GaitPhase, RealTreadmillGrfAgreesWithTheForcePlateTruth) {
   for (int k = 1; k * kT <= grf.back().t_s; ++k) {
     const test::GrfSample g = test::GrfAt(grf, k * kT);
     GaitPairInput in;
-    for (int i = 0; i < 2; ++i) in.foot[i] = GaitFootInput{-g.fy_N[i], kGround, kGround, 0.0, k * kT};
+    for (Foot i : kFeet) in.foot[i] = GaitFootInput{-g.fy_N[i], kGround, kGround, 0.0, k * kT};
     const GaitPairOutput o = Step(p, s, in, kT);
-    toe_offs += o.foot[0].toe_off + o.foot[1].toe_off;
+    toe_offs += o.foot[Foot::kRight].toe_off + o.foot[Foot::kLeft].toe_off;
   }
   EXPECT_EQ(toe_offs, 0);
 }

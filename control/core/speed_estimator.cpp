@@ -27,8 +27,8 @@ SpeedEstimatorOutput Step(const SpeedEstimatorParams& p, SpeedEstimatorState& s,
   } else {
     // F = -sum_stance (f_x,i - b_i): the ground reaction force on the user, rig x.
     double f_grf_N = 0.0;
-    for (int i = 0; i < kNumFeet; ++i) {
-      if (in.stance[i]) f_grf_N -= in.force_x_N[i] - s.bias_x_N[i];
+    for (Foot f : kFeet) {
+      if (in.stance[f]) f_grf_N -= in.force_x_N[f] - s.bias_x_N[f];
     }
     out.grf_x_N = f_grf_N;
     // Soft deadband: F_db = sign(F) max(|F| - db, 0).
@@ -39,15 +39,15 @@ SpeedEstimatorOutput Step(const SpeedEstimatorParams& p, SpeedEstimatorState& s,
     if (f_db_N == 0.0 && p.leak_per_s > 0.0) s.v_est_mps *= std::exp(-p.leak_per_s * dt_s);
 
     // Standing still: double stance, unbroken, for standstill_time_s.
-    const bool still_now = in.stance[kRight] && in.stance[kLeft];
+    const bool still_now = in.stance[Foot::kRight] && in.stance[Foot::kLeft];
     s.standstill_s = still_now ? s.standstill_s + dt_s : 0.0;
     s.standing = still_now && s.standstill_s >= p.standstill_time_s;
     if (s.standing) {
       // Re-zero the bias: b_i += (f_x,i - b_i) T / tau_b for small residuals.
       const double k = p.bias_time_constant_s > 0.0 ? std::min(1.0, dt_s / p.bias_time_constant_s) : 1.0;
-      for (int i = 0; i < kNumFeet; ++i) {
-        const double r = in.force_x_N[i] - s.bias_x_N[i];
-        if (std::fabs(r) < p.bias_max_residual_N) s.bias_x_N[i] += k * r;
+      for (Foot f : kFeet) {
+        const double r = in.force_x_N[f] - s.bias_x_N[f];
+        if (std::fabs(r) < p.bias_max_residual_N) s.bias_x_N[f] += k * r;
       }
       if (p.standstill_leak_per_s > 0.0) s.v_est_mps *= std::exp(-p.standstill_leak_per_s * dt_s);
     }

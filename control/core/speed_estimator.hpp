@@ -54,14 +54,14 @@ struct SpeedEstimatorParams {
 
 struct SpeedEstimatorState {
   double v_est_mps = 0.0;
-  std::array<double, kNumFeet> bias_x_N{};
+  PerFoot<double> bias_x_N{};
   double standstill_s = 0.0;  // how long the standing condition has held
   bool standing = false;
 };
 
 struct SpeedEstimatorInput {
-  std::array<double, kNumFeet> force_x_N{};  // measured on each platform, rig x
-  std::array<bool, kNumFeet> stance{};
+  PerFoot<double> force_x_N{};  // measured on each platform, rig x
+  PerFoot<bool> stance{};
   bool heel_strike = false;   // some foot struck this step
   double feet_mid_x_m = 0.0;  // (x_fore + x_rear) / 2 at that heel strike
   bool enabled = true;        // false (the supervisor is not active): the estimate is reset to 0

@@ -76,8 +76,8 @@ TEST(SpeedEstimator, RealPushOffAcceleratesAndRealBrakingDecelerates) {
     double impulse = 0.0;
     for (double t = t0; t < t1; t += kT) {
       const test::GrfSample x = test::GrfAt(g, t);
-      Step(p, s, Stance(-x.fx_N[0], 0.0, true, false), kT);
-      impulse += x.fx_N[0] * kT;
+      Step(p, s, Stance(-x.fx_N[Foot::kRight], 0.0, true, false), kT);
+      impulse += x.fx_N[Foot::kRight] * kT;
     }
     return std::make_pair(s.v_est_mps - v0, impulse / p.user_mass_kg);
   };
@@ -142,8 +142,8 @@ TEST(SpeedEstimator, StandingStillReZeroesTheForceBias) {
     peak = std::max(peak, o.walk_speed_mps);
   }
   // Without re-zeroing it would be at 0.5 m/s (clamp) after 10 s. Here: the bias is learnt, the speed stays low.
-  EXPECT_NEAR(s.bias_x_N[kRight], -12.0, 0.05);
-  EXPECT_NEAR(s.bias_x_N[kLeft], 0.0, 1e-9);
+  EXPECT_NEAR(s.bias_x_N[Foot::kRight], -12.0, 0.05);
+  EXPECT_NEAR(s.bias_x_N[Foot::kLeft], 0.0, 1e-9);
   EXPECT_LT(s.v_est_mps, 0.005);
   EXPECT_LT(peak, 0.15);  // it crept for the first second (0.1 m/s^2), then was pulled back
   EXPECT_TRUE(s.standing);
@@ -151,7 +151,7 @@ TEST(SpeedEstimator, StandingStillReZeroesTheForceBias) {
   SpeedEstimatorState t = s;
   t.standing = false;
   for (int k = 0; k < 300; ++k) Step(p, t, Stance(-52.0, 0.0, true, false), kT);  // single stance: walking
-  EXPECT_NEAR(t.bias_x_N[kRight], -12.0, 0.05);
+  EXPECT_NEAR(t.bias_x_N[Foot::kRight], -12.0, 0.05);
   EXPECT_GT(t.v_est_mps, 0.1);
 }
 

@@ -105,9 +105,9 @@ FaultMask CheckFaults(const SupervisorParams& p, const SupervisorState& s, const
     if (time_ok && !(t - sen.t_s <= p.sensor_timeout_s)) m |= FaultBit(FaultCode::kSensorStale);
     if (sen.health.level == HealthLevel::kFault) m |= FaultBit(FaultCode::kSensorFault);
   }
-  for (int i = 0; i < kNumAxes; ++i) {
-    const SupervisorAxisInput& a = in.axis[static_cast<std::size_t>(i)];
-    const AxisLimits& lim = p.axis[static_cast<std::size_t>(i)];
+  for (RigAxis ax : kRigAxes) {
+    const SupervisorAxisInput& a = in.axis[ax];
+    const AxisLimits& lim = p.axis[ax];
     if (a.limit_min || a.limit_max) m |= FaultBit(FaultCode::kLimitSwitch);
     if (a.drive_fault) m |= FaultBit(FaultCode::kDriveFault);
     if (!std::isfinite(a.x_m) || !std::isfinite(a.v_mps)) {
@@ -176,9 +176,9 @@ Health FirstWarning(const SupervisorInput& in) noexcept {
 // pressed, a finite velocity away from it). On yes, the jog's state is set up.
 bool StartJog(const SupervisorParams& p, SupervisorState& s, const SupervisorInput& in, FaultMask present) noexcept {
   const FaultMask limit = FaultBit(FaultCode::kLimitSwitch);
-  if (s.mode != SupervisorMode::kHeld || in.jog_axis < 0 || in.jog_axis >= kNumAxes) return false;
+  if (s.mode != SupervisorMode::kHeld || !in.jog_request) return false;
   if ((present & ~limit) != 0 || (s.latched_mask & ~limit) != 0) return false;
-  const SupervisorAxisInput& a = in.axis[static_cast<std::size_t>(in.jog_axis)];
+  const SupervisorAxisInput& a = in.axis[in.jog_axis];
   if (a.limit_min == a.limit_max || !std::isfinite(in.jog_v_mps) || !std::isfinite(a.x_m)) return false;
   const double away = a.limit_max ? -1.0 : 1.0;  // toward the workspace
   if (in.jog_v_mps * away <= 0.0) return false;
@@ -191,7 +191,7 @@ bool StartJog(const SupervisorParams& p, SupervisorState& s, const SupervisorInp
 
 // The jogged axis's command: ramp to the jog speed; past the release point + margin (or the travel cap), ramp to 0.
 double JogCommand(const SupervisorParams& p, SupervisorState& s, const SupervisorAxisInput& a, double dt_s) noexcept {
-  const double v_prev = s.v_cmd_mps[static_cast<std::size_t>(s.jog_axis)];
+  const double v_prev = s.v_cmd_mps[s.jog_axis];
   if (!s.jog_released && !a.limit_min && !a.limit_max) {
     s.jog_released = true;
     s.jog_release_m = a.x_m;
@@ -229,9 +229,9 @@ SupervisorOutput Step(const SupervisorParams& p, SupervisorState& s, const Super
   // at rest: every command already 0, and settled (every |v| small, or 0 commanded for settle_timeout_s).
   bool commands_zero = true;
   bool settled = true;
-  for (int i = 0; i < kNumAxes; ++i) {
-    commands_zero = commands_zero && s.v_cmd_mps[static_cast<std::size_t>(i)] == 0.0;
-    const double v = in.axis[static_cast<std::size_t>(i)].v_mps;
+  for (RigAxis ax : kRigAxes) {
+    commands_zero = commands_zero && s.v_cmd_mps[ax] == 0.0;
+    const double v = in.axis[ax].v_mps;
     settled = settled && std::isfinite(v) && std::fabs(v) < p.rest_speed_mps;
   }
   s.rest_s = (s.mode == SupervisorMode::kStopping && commands_zero) ? s.rest_s + dt_s : 0.0;
@@ -244,9 +244,9 @@ SupervisorOutput Step(const SupervisorParams& p, SupervisorState& s, const Super
   ev.at_rest = commands_zero && (settled || s.rest_s >= p.settle_timeout_s);
   const bool jogging = s.mode == SupervisorMode::kJogging;
   if (jogging) ev.fault = (present & ~FaultBit(FaultCode::kLimitSwitch)) != 0;  // the jogged switch is expected
-  ev.jog_done = jogging && s.jog_ending && s.v_cmd_mps[static_cast<std::size_t>(s.jog_axis)] == 0.0;
+  ev.jog_done = jogging && s.jog_ending && s.v_cmd_mps[s.jog_axis] == 0.0;
   ev.jog = StartJog(p, s, in, present);
-  out.jog_refused = in.jog_axis >= 0 && !ev.jog;
+  out.jog_refused = in.jog_request && !ev.jog;
   const SupervisorMode before = s.mode;
   s.mode = NextMode(before, ev);
   out.reset_refused = in.reset_request && before == SupervisorMode::kHeld && present != 0;
@@ -261,8 +261,7 @@ SupervisorOutput Step(const SupervisorParams& p, SupervisorState& s, const Super
     s.stop_cause = ev.fault ? StopCause::kFault : in.stop_request;
   }
 
-  for (int i = 0; i < kNumAxes; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+  for (RigAxis k : kRigAxes) {
     const SupervisorAxisInput& a = in.axis[k];
     double v = 0.0;
     switch (s.mode) {
@@ -284,7 +283,7 @@ SupervisorOutput Step(const SupervisorParams& p, SupervisorState& s, const Super
         break;
       }
       case SupervisorMode::kJogging:
-        v = i == s.jog_axis ? JogCommand(p, s, a, dt_s) : 0.0;
+        v = k == s.jog_axis ? JogCommand(p, s, a, dt_s) : 0.0;
         break;
       case SupervisorMode::kInactive:
       case SupervisorMode::kHeld:

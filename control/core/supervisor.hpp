@@ -1,5 +1,5 @@
 // Safety supervisor: the last word on every command, run at the control rate (1 kHz default).
-// Inputs: the requested velocity of the four axes (rig, m/s; index = 2 * foot + axis, see types.hpp), their
+// Inputs: the requested velocity of the four axes (rig, m/s; indexed by RigAxis, control/common/rig_axes.hpp), their
 // measured position (m) and velocity (m/s), limit switches and drive fault flags; both force sensors' readings
 // (N) and time stamps (s); the E-stop heartbeat time and button; activate / reset requests; time t_s.
 // Outputs: the velocity command of each axis (m/s), the mode, the fault code (the first fault since the last
@@ -134,7 +134,7 @@ struct SupervisorParams {
   double jog_speed_mps = 0.02;         // limit-switch recovery: the jog's speed cap (a slow, deliberate move)
   double jog_margin_m = 0.005;         // ... it goes on this far past the switch's release point
   double jog_max_travel_m = 0.05;      // ... and ends after this travel without a release (a switch stuck closed)
-  std::array<AxisLimits, kNumAxes> axis{};
+  PerRigAxis<AxisLimits> axis{};
 };
 
 struct SupervisorAxisInput {
@@ -155,8 +155,8 @@ struct SupervisorSensorInput {
 
 struct SupervisorInput {
   double t_s = 0.0;
-  std::array<SupervisorAxisInput, kNumAxes> axis{};
-  std::array<SupervisorSensorInput, kNumFeet> sensor{};
+  PerRigAxis<SupervisorAxisInput> axis{};
+  PerFoot<SupervisorSensorInput> sensor{};
   double estop_heartbeat_t_s = 0.0;  // time of the last heartbeat (NaN: none yet)
   bool estop_pressed = false;
   Health io;                         // the hardware backend's own I/O (bus, nodes, protocol)
@@ -164,7 +164,8 @@ struct SupervisorInput {
   bool activate_request = false;
   bool reset_request = false;
   StopCause stop_request = StopCause::kNone;  // a request (IsStopRequest) makes a safe stop
-  int jog_axis = -1;                 // limit-switch recovery: the axis to jog off its switch (-1: no request)
+  bool jog_request = false;          // limit-switch recovery: jog jog_axis off its switch
+  RigAxis jog_axis{};
   double jog_v_mps = 0.0;            // ... its requested velocity (sign = direction; capped at jog_speed_mps)
 };
 
@@ -174,17 +175,17 @@ struct SupervisorState {
   FaultMask latched_mask = 0;
   StopCause stop_cause = StopCause::kNone;  // why the current stop began (cleared by a reset)
   const char* cause_name = "";              // the device's named cause when first_fault is a device fault
-  std::array<double, kNumAxes> v_cmd_mps{};  // the last command out (the stop ramp starts from it)
+  PerRigAxis<double> v_cmd_mps{};  // the last command out (the stop ramp starts from it)
   double t_prev_s = 0.0;
   bool has_prev = false;
   double rest_s = 0.0;  // how long every command has been 0 while stopping
-  int jog_axis = -1;               // the jog (kJogging): axis, target velocity, start, release point, ending
+  RigAxis jog_axis{};              // the jog (kJogging): axis, target velocity, start, release point, ending
   double jog_v_mps = 0.0, jog_start_m = 0.0, jog_release_m = 0.0;
   bool jog_released = false, jog_ending = false;
 };
 
 struct SupervisorOutput {
-  std::array<double, kNumAxes> v_cmd_mps{};
+  PerRigAxis<double> v_cmd_mps{};
   SupervisorMode mode = SupervisorMode::kInactive;
   FaultCode fault = FaultCode::kNone;  // the first latched fault (the reason of a fault stop)
   StopCause stop_cause = StopCause::kNone;  // why the rig is stopping / held (kNone while it is not)
@@ -193,7 +194,7 @@ struct SupervisorOutput {
   FaultMask present_mask = 0;          // causes present this step
   FaultMask latched_mask = 0;          // every cause since the last reset
   bool motion_allowed = false;         // active: the requests pass (clamped)
-  std::array<bool, kNumAxes> clamped{};  // a speed or soft-limit clamp changed the request
+  PerRigAxis<bool> clamped{};  // a speed or soft-limit clamp changed the request
   bool reset_refused = false;          // a reset was asked while a cause is present
   bool jog_refused = false;            // a jog was asked that the rules above do not allow
 };

@@ -14,6 +14,9 @@
 namespace forcebot::control {
 namespace {
 
+constexpr RigAxis kRightX{Foot::kRight, Axis::kX}, kRightZ{Foot::kRight, Axis::kZ};
+constexpr RigAxis kLeftX{Foot::kLeft, Axis::kX}, kLeftZ{Foot::kLeft, Axis::kZ};
+
 constexpr double kT = 1e-3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -92,10 +95,9 @@ TEST(Supervisor, FaultCodesHaveDistinctNamesAndTheLowestWins) {
 
 SupervisorParams Params() {
   SupervisorParams p;
-  for (int i = 0; i < kNumAxes; ++i) {
-    const bool z = i % 2 == 1;
-    p.axis[static_cast<std::size_t>(i)] =
-        z ? AxisLimits{0.0, 0.5, 0.02, 0.48} : AxisLimits{-0.5, 0.5, -0.48, 0.48};
+  for (RigAxis i : kRigAxes) {
+    const bool z = i.axis == Axis::kZ;
+    p.axis[i] = z ? AxisLimits{0.0, 0.5, 0.02, 0.48} : AxisLimits{-0.5, 0.5, -0.48, 0.48};
   }
   return p;
 }
@@ -108,7 +110,7 @@ struct Bench {
   SupervisorOutput out;
   double t = 0.0;
   Bench() {
-    for (int i = 0; i < kNumAxes; ++i) in.axis[static_cast<std::size_t>(i)].x_m = i % 2 ? 0.1 : 0.0;
+    for (RigAxis i : kRigAxes) in.axis[i].x_m = i.axis == Axis::kZ ? 0.1 : 0.0;
   }
   // One step; `mutate` edits the input after the healthy values are set.
   SupervisorOutput Tick(const std::function<void(SupervisorInput&)>& mutate = nullptr) {
@@ -122,10 +124,10 @@ struct Bench {
     }
     if (mutate) mutate(in);
     out = Step(p, s, in);
-    for (int i = 0; i < kNumAxes; ++i) {
-      auto& a = in.axis[static_cast<std::size_t>(i)];
+    for (RigAxis i : kRigAxes) {
+      auto& a = in.axis[i];
       if (std::isfinite(a.v_mps) && std::isfinite(a.x_m)) {
-        a.v_mps = out.v_cmd_mps[static_cast<std::size_t>(i)];
+        a.v_mps = out.v_cmd_mps[i];
         a.x_m += a.v_mps * kT;
       }
     }
@@ -139,7 +141,7 @@ struct Bench {
     ASSERT_EQ(s.mode, SupervisorMode::kActive);
   }
   void Request(double v) {
-    for (auto& a : in.axis) a.v_request_mps = v;
+    for (RigAxis a : kRigAxes) in.axis[a].v_request_mps = v;
   }
 };
 
@@ -148,11 +150,11 @@ TEST(Supervisor, InactiveMakesNoMotionAndActivationPassesRequests) {
   b.Request(0.3);
   b.Tick();
   EXPECT_EQ(b.out.mode, SupervisorMode::kInactive);
-  for (double v : b.out.v_cmd_mps) EXPECT_EQ(v, 0.0);
+  for (RigAxis a : kRigAxes) EXPECT_EQ(b.out.v_cmd_mps[a], 0.0);
   EXPECT_FALSE(b.out.motion_allowed);
   b.Activate();
   b.Tick();
-  for (double v : b.out.v_cmd_mps) EXPECT_DOUBLE_EQ(v, 0.3);
+  for (RigAxis a : kRigAxes) EXPECT_DOUBLE_EQ(b.out.v_cmd_mps[a], 0.3);
   EXPECT_EQ(b.out.fault, FaultCode::kNone);
   EXPECT_TRUE(b.out.motion_allowed);
 }
@@ -162,9 +164,9 @@ TEST(Supervisor, ActuatorAndWalkingSpeedsAreClamped) {
   b.Activate();
   b.Request(2.5);
   b.Tick();
-  for (int i = 0; i < kNumAxes; ++i) {
-    EXPECT_DOUBLE_EQ(b.out.v_cmd_mps[static_cast<std::size_t>(i)], 1.0);
-    EXPECT_TRUE(b.out.clamped[static_cast<std::size_t>(i)]);
+  for (RigAxis i : kRigAxes) {
+    EXPECT_DOUBLE_EQ(b.out.v_cmd_mps[i], 1.0);
+    EXPECT_TRUE(b.out.clamped[i]);
   }
   EXPECT_EQ(b.out.fault, FaultCode::kNone);  // a clamp, not a fault
   EXPECT_DOUBLE_EQ(LimitWalkSpeed(b.p, 0.8), 0.5);
@@ -175,7 +177,7 @@ TEST(Supervisor, ActuatorAndWalkingSpeedsAreClamped) {
 
 TEST(Supervisor, SoftLimitsBrakeWithTheStopDeceleration) {
   const SupervisorParams p = Params();
-  const AxisLimits& x = p.axis[0];
+  const AxisLimits& x = p.axis[kRightX];
   // v <= sqrt(2 a d) toward the limit; free away from it; 0 toward it at / past it.
   EXPECT_NEAR(LimitAxisCommand(p, x, 1.0, x.soft_max_m - 0.1), 1.0, 1e-12);
   EXPECT_NEAR(LimitAxisCommand(p, x, 1.0, x.soft_max_m - 0.01), std::sqrt(2 * 5.0 * 0.01), 1e-12);
@@ -187,20 +189,19 @@ TEST(Supervisor, SoftLimitsBrakeWithTheStopDeceleration) {
   Bench b;
   b.Activate();
   b.Request(1.0);
-  double prev[kNumAxes] = {0, 0, 0, 0};
+  PerRigAxis<double> prev{};
   for (int k = 0; k < 2000; ++k) {
     b.Tick();
-    for (int i = 0; i < kNumAxes; ++i) {
-      const std::size_t j = static_cast<std::size_t>(i);
+    for (RigAxis i : kRigAxes) {
       // sqrt(2 a d) sampled at T can overshoot by less than 2 a T^2 = 10 um on an ideal axis.
-      ASSERT_LE(b.in.axis[j].x_m, b.p.axis[j].soft_max_m + 1e-5);
+      ASSERT_LE(b.in.axis[i].x_m, b.p.axis[i].soft_max_m + 1e-5);
       if (prev[i] > 0.05) {
-        ASSERT_GE(b.out.v_cmd_mps[j] - prev[i], -b.p.stop_decel_mps2 * kT * 1.5) << k;
+        ASSERT_GE(b.out.v_cmd_mps[i] - prev[i], -b.p.stop_decel_mps2 * kT * 1.5) << k;
       }
-      prev[i] = b.out.v_cmd_mps[j];
+      prev[i] = b.out.v_cmd_mps[i];
     }
   }
-  for (int i = 0; i < kNumAxes; ++i) EXPECT_NEAR(b.in.axis[i].x_m, b.p.axis[i].soft_max_m, 2e-3);
+  for (RigAxis i : kRigAxes) EXPECT_NEAR(b.in.axis[i].x_m, b.p.axis[i].soft_max_m, 2e-3);
   EXPECT_EQ(b.out.fault, FaultCode::kNone);
 }
 
@@ -227,19 +228,19 @@ TEST(Supervisor, EveryRuleTrips) {
              [](SupervisorInput& in) { in.estop_heartbeat_t_s = in.t_s - 0.2 - 1e-6; });
   ExpectTrip("heartbeat never", FaultCode::kEstopHeartbeatLost,
              [](SupervisorInput& in) { in.estop_heartbeat_t_s = kNaN; });
-  for (int i = 0; i < kNumAxes; ++i) {
+  for (RigAxis i : kRigAxes) {
     ExpectTrip("limit min", FaultCode::kLimitSwitch, [i](SupervisorInput& in) { in.axis[i].limit_min = true; });
     ExpectTrip("limit max", FaultCode::kLimitSwitch, [i](SupervisorInput& in) { in.axis[i].limit_max = true; });
     ExpectTrip("drive", FaultCode::kDriveFault, [i](SupervisorInput& in) { in.axis[i].drive_fault = true; });
     ExpectTrip("overspeed", FaultCode::kOverspeed, [i](SupervisorInput& in) { in.axis[i].v_mps = -1.11; });
     ExpectTrip("position", FaultCode::kOutOfWorkspace,
-               [i](SupervisorInput& in) { in.axis[i].x_m = (i % 2 ? 0.5 : 0.5) + 0.0051; });
+               [i](SupervisorInput& in) { in.axis[i].x_m = (i.axis == Axis::kZ ? 0.5 : 0.5) + 0.0051; });
     ExpectTrip("NaN position", FaultCode::kMeasurementInvalid, [i](SupervisorInput& in) { in.axis[i].x_m = kNaN; });
     ExpectTrip("NaN velocity", FaultCode::kMeasurementInvalid, [i](SupervisorInput& in) { in.axis[i].v_mps = kNaN; });
     ExpectTrip("NaN command", FaultCode::kCommandInvalid,
                [i](SupervisorInput& in) { in.axis[i].v_request_mps = kNaN; });
   }
-  for (int f = 0; f < kNumFeet; ++f) {
+  for (Foot f : kFeet) {
     ExpectTrip("stale sensor", FaultCode::kSensorStale,
                [f](SupervisorInput& in) { in.sensor[f].t_s = in.t_s - 0.0051; });
     ExpectTrip("NaN force", FaultCode::kSensorInvalid, [f](SupervisorInput& in) { in.sensor[f].force_x_N = kNaN; });
@@ -252,7 +253,7 @@ TEST(Supervisor, EveryRuleTrips) {
   ExpectTrip("time NaN", FaultCode::kBadTime, [](SupervisorInput& in) { in.t_s = kNaN; });
   ExpectTrip("backend I/O fault", FaultCode::kIoFault,
              [](SupervisorInput& in) { in.io = {HealthLevel::kFault, 1, "bus_off"}; });
-  for (int f = 0; f < kNumFeet; ++f) {
+  for (Foot f : kFeet) {
     ExpectTrip("sensor's own fault", FaultCode::kSensorFault,
                [f](SupervisorInput& in) { in.sensor[f].health = {HealthLevel::kFault, 27, "ati_supply_low"}; });
   }
@@ -276,10 +277,10 @@ TEST(Supervisor, ThresholdsAreNotTrippedJustInsideThem) {
   for (int k = 0; k < 10; ++k) {
     b.Tick([](SupervisorInput& in) {
       in.estop_heartbeat_t_s = in.t_s - 0.2 + 1e-9;  // 2 periods exactly is not "more than 2"
-      in.sensor[0].t_s = in.t_s - 0.005 + 1e-9;
-      in.sensor[1].force_z_N = -1999.9;
-      in.axis[0].v_mps = 1.09;  // inside the 0.1 m/s overshoot margin
-      in.axis[1].x_m = 0.5 + 0.0049;
+      in.sensor[Foot::kRight].t_s = in.t_s - 0.005 + 1e-9;
+      in.sensor[Foot::kLeft].force_z_N = -1999.9;
+      in.axis[kRightX].v_mps = 1.09;  // inside the 0.1 m/s overshoot margin
+      in.axis[kRightZ].x_m = 0.5 + 0.0049;
       in.vr_heartbeat_t_s = in.t_s - 0.29;  // with the 10 ms gap below: 0.3 s - 1e-9, inside the VR timeout
     });
   }
@@ -292,22 +293,26 @@ TEST(Supervisor, ThresholdsAreNotTrippedJustInsideThem) {
 TEST(Supervisor, SafeStopRampsEveryAxisToRestThenHolds) {
   Bench b;
   b.Activate();
-  const double req[kNumAxes] = {0.8, -0.5, -0.3, 0.9};  // r x, r z (going down), l x, l z
+  PerRigAxis<double> req{};
+  req[kRightX] = 0.8;
+  req[kRightZ] = -0.5;  // going down
+  req[kLeftX] = -0.3;
+  req[kLeftZ] = 0.9;
   for (int k = 0; k < 20; ++k) {
-    for (int i = 0; i < kNumAxes; ++i) b.in.axis[i].v_request_mps = req[i];
+    for (RigAxis i : kRigAxes) b.in.axis[i].v_request_mps = req[i];
     b.Tick();
   }
-  for (int i = 0; i < kNumAxes; ++i) b.in.axis[i].x_m = i % 2 ? 0.25 : 0.0;  // far from the limits
+  for (RigAxis i : kRigAxes) b.in.axis[i].x_m = i.axis == Axis::kZ ? 0.25 : 0.0;  // far from the limits
   b.Tick([](SupervisorInput& in) { in.estop_pressed = true; });
   ASSERT_EQ(b.out.mode, SupervisorMode::kStopping);
-  double prev[kNumAxes];
-  for (int i = 0; i < kNumAxes; ++i) prev[i] = b.out.v_cmd_mps[i];
-  for (int i = 0; i < kNumAxes; ++i) EXPECT_NEAR(prev[i], req[i] - std::copysign(5.0 * kT, req[i]), 1e-12);
+  PerRigAxis<double> prev{};
+  for (RigAxis i : kRigAxes) prev[i] = b.out.v_cmd_mps[i];
+  for (RigAxis i : kRigAxes) EXPECT_NEAR(prev[i], req[i] - std::copysign(5.0 * kT, req[i]), 1e-12);
   int steps = 1;
   while (b.out.mode == SupervisorMode::kStopping && steps < 1000) {
     b.Tick();  // the button stays pressed: the stop completes and holds all the same
     ++steps;
-    for (int i = 0; i < kNumAxes; ++i) {
+    for (RigAxis i : kRigAxes) {
       const double v = b.out.v_cmd_mps[i];
       ASSERT_LE(std::fabs(v - prev[i]), 5.0 * kT + 1e-12);  // the stop ramp
       ASSERT_LE(std::fabs(v), std::fabs(prev[i]) + 1e-15);  // toward rest, never past it
@@ -321,7 +326,7 @@ TEST(Supervisor, SafeStopRampsEveryAxisToRestThenHolds) {
   b.Request(0.5);
   for (int k = 0; k < 5000; ++k) {
     b.Tick();
-    for (double v : b.out.v_cmd_mps) ASSERT_EQ(v, 0.0);
+    for (RigAxis a : kRigAxes) ASSERT_EQ(b.out.v_cmd_mps[a], 0.0);
   }
   EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
   EXPECT_EQ(b.out.fault, FaultCode::kEstopPressed);
@@ -333,19 +338,19 @@ TEST(Supervisor, FaultsLatchTheFirstIsKeptAndResetNeedsTheCauseGone) {
   b.Tick([](SupervisorInput& in) { in.estop_pressed = true; });
   b.in.estop_pressed = false;  // released at once (Tick's mutations stick to the input)
   // A second cause later: the reason stays the first, the mask has both.
-  for (int k = 0; k < 300; ++k) b.Tick([](SupervisorInput& in) { in.axis[2].limit_max = true; });
+  for (int k = 0; k < 300; ++k) b.Tick([](SupervisorInput& in) { in.axis[kLeftX].limit_max = true; });
   EXPECT_EQ(b.out.fault, FaultCode::kEstopPressed);
   EXPECT_TRUE(b.out.latched_mask & FaultBit(FaultCode::kLimitSwitch));
   EXPECT_TRUE(b.out.latched_mask & FaultBit(FaultCode::kEstopPressed));
   ASSERT_EQ(b.out.mode, SupervisorMode::kHeld);
   // Reset while the limit switch is still pressed: refused.
   b.in.reset_request = true;
-  b.Tick([](SupervisorInput& in) { in.axis[2].limit_max = true; });
+  b.Tick([](SupervisorInput& in) { in.axis[kLeftX].limit_max = true; });
   EXPECT_TRUE(b.out.reset_refused);
   EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
   EXPECT_EQ(b.out.fault, FaultCode::kEstopPressed);
   // The cause gone but no reset: still latched.
-  b.in.axis[2].limit_max = false;  // (Tick's mutations stick to the input)
+  b.in.axis[kLeftX].limit_max = false;  // (Tick's mutations stick to the input)
   for (int k = 0; k < 100; ++k) b.Tick();
   EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
   EXPECT_EQ(b.out.fault, FaultCode::kEstopPressed);
@@ -361,15 +366,15 @@ TEST(Supervisor, FaultsLatchTheFirstIsKeptAndResetNeedsTheCauseGone) {
   EXPECT_EQ(b.out.latched_mask, 0u);
   b.Request(0.1);
   b.Tick();
-  for (double v : b.out.v_cmd_mps) EXPECT_EQ(v, 0.0);
+  for (RigAxis a : kRigAxes) EXPECT_EQ(b.out.v_cmd_mps[a], 0.0);
   b.Activate();
   b.Tick();
-  for (double v : b.out.v_cmd_mps) EXPECT_DOUBLE_EQ(v, 0.1);
+  for (RigAxis a : kRigAxes) EXPECT_DOUBLE_EQ(b.out.v_cmd_mps[a], 0.1);
 }
 
 TEST(Supervisor, AFaultWhileInactiveLatchesToo) {
   Bench b;
-  b.Tick([](SupervisorInput& in) { in.sensor[1].force_x_N = kNaN; });
+  b.Tick([](SupervisorInput& in) { in.sensor[Foot::kLeft].force_x_N = kNaN; });
   EXPECT_EQ(b.out.fault, FaultCode::kSensorInvalid);
   b.Tick();  // (Tick rewrites the forces: the NaN is gone, the latch stays)
   EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);  // nothing was moving: at rest at once
@@ -386,13 +391,13 @@ TEST(Supervisor, StoppingWaitsForTheAxesToSettleOrForTheSettleTimeout) {
   b.Request(0.2);
   for (int k = 0; k < 20; ++k) b.Tick();
   auto coasting = [](SupervisorInput& in) {
-    in.axis[0].drive_fault = true;
-    in.axis[0].v_mps = 0.05;
+    in.axis[kRightX].drive_fault = true;
+    in.axis[kRightX].v_mps = 0.05;
   };
   b.Tick(coasting);
   ASSERT_EQ(b.out.fault, FaultCode::kDriveFault);
   int k = 0;
-  while (b.out.v_cmd_mps[0] != 0.0 && k < 1000) {
+  while (b.out.v_cmd_mps[kRightX] != 0.0 && k < 1000) {
     b.Tick(coasting);
     ++k;
   }
@@ -413,7 +418,7 @@ TEST(SupervisorStop, ARequestRampsHoldsAndNamesItsCause) {
   EXPECT_EQ(b.out.mode, SupervisorMode::kStopping);
   EXPECT_EQ(b.out.stop_cause, StopCause::kOperator);
   EXPECT_EQ(b.out.fault, FaultCode::kNone);
-  EXPECT_GT(std::fabs(b.out.v_cmd_mps[0]), 0.3);  // a ramp, not a jump to 0
+  EXPECT_GT(std::fabs(b.out.v_cmd_mps[kRightX]), 0.3);  // a ramp, not a jump to 0
   b.in.stop_request = StopCause::kNone;
   for (int k = 0; k < 300 && b.out.mode != SupervisorMode::kHeld; ++k) b.Tick();
   ASSERT_EQ(b.out.mode, SupervisorMode::kHeld);
@@ -446,7 +451,7 @@ TEST(SupervisorHealth, WarningsAreSurfacedAndNeverStop) {
   b.Request(0.2);
   for (int k = 0; k < 500; ++k) {
     b.Tick([](SupervisorInput& in) {
-      in.sensor[1].health = {HealthLevel::kWarning, 22, "ati_watchdog_reset"};
+      in.sensor[Foot::kLeft].health = {HealthLevel::kWarning, 22, "ati_watchdog_reset"};
       in.io = {HealthLevel::kWarning, 1, "bus_error_passive"};
     });
   }
@@ -460,7 +465,7 @@ TEST(SupervisorHealth, ADeviceFaultNamesTheDevicesCause) {
   Bench b;
   b.Activate();
   for (int k = 0; k < 50; ++k) b.Tick();
-  b.Tick([](SupervisorInput& in) { in.sensor[0].health = {HealthLevel::kFault, 29, "ati_eeprom_failure"}; });
+  b.Tick([](SupervisorInput& in) { in.sensor[Foot::kRight].health = {HealthLevel::kFault, 29, "ati_eeprom_failure"}; });
   EXPECT_EQ(b.out.fault, FaultCode::kSensorFault);
   EXPECT_EQ(b.out.stop_cause, StopCause::kFault);
   EXPECT_STREQ(b.out.cause_name, "ati_eeprom_failure");
@@ -476,21 +481,21 @@ TEST(Supervisor, APositionBeyondTheHardLimitStopsByTheRampNotByAStep) {
   Bench b;
   b.Activate();
   for (int k = 0; k < 100; ++k) {
-    b.in.axis[0].v_request_mps = -0.45;
-    b.in.axis[0].x_m = 0.0;  // well inside, moving toward the min limit
+    b.in.axis[kRightX].v_request_mps = -0.45;
+    b.in.axis[kRightX].x_m = 0.0;  // well inside, moving toward the min limit
     b.Tick();
   }
-  ASSERT_NEAR(b.out.v_cmd_mps[0], -0.45, 1e-12);
-  b.Tick([](SupervisorInput& in) { in.axis[0].x_m = -0.52; });  // 2 cm beyond hard_min (-0.5)
+  ASSERT_NEAR(b.out.v_cmd_mps[kRightX], -0.45, 1e-12);
+  b.Tick([](SupervisorInput& in) { in.axis[kRightX].x_m = -0.52; });  // 2 cm beyond hard_min (-0.5)
   EXPECT_EQ(b.out.mode, SupervisorMode::kStopping);
   EXPECT_EQ(b.out.fault, FaultCode::kOutOfWorkspace);
-  EXPECT_NEAR(b.out.v_cmd_mps[0], -0.45 + 5.0 * kT, 1e-12) << "one ramp step, not a step to 0";
-  for (int k = 0; k < 10; ++k) b.Tick([](SupervisorInput& in) { in.axis[0].x_m = -0.52; });
-  EXPECT_NEAR(b.out.v_cmd_mps[0], -0.45 + 11 * 5.0 * kT, 1e-12);
+  EXPECT_NEAR(b.out.v_cmd_mps[kRightX], -0.45 + 5.0 * kT, 1e-12) << "one ramp step, not a step to 0";
+  for (int k = 0; k < 10; ++k) b.Tick([](SupervisorInput& in) { in.axis[kRightX].x_m = -0.52; });
+  EXPECT_NEAR(b.out.v_cmd_mps[kRightX], -0.45 + 11 * 5.0 * kT, 1e-12);
   // Inside the hard limits the soft-limit law still brakes the stop: 1 mm inside the soft limit it allows
   // sqrt(2 a d) = 0.1 m/s.
-  b.Tick([](SupervisorInput& in) { in.axis[0].x_m = -0.479; });
-  EXPECT_NEAR(b.out.v_cmd_mps[0], -std::sqrt(2 * 5.0 * 0.001), 1e-12);
+  b.Tick([](SupervisorInput& in) { in.axis[kRightX].x_m = -0.479; });
+  EXPECT_NEAR(b.out.v_cmd_mps[kRightX], -std::sqrt(2 * 5.0 * 0.001), 1e-12);
 }
 
 // Limit-switch recovery: a bench whose right X axis has run onto its max switch (0.5 m) and is held with only
@@ -498,20 +503,23 @@ TEST(Supervisor, APositionBeyondTheHardLimitStopsByTheRampNotByAStep) {
 struct JogBench : Bench {
   JogBench() {
     Activate();
-    in.axis[0].x_m = 0.499;
-    in.axis[0].limit_max = true;
+    in.axis[kRightX].x_m = 0.499;
+    in.axis[kRightX].limit_max = true;
     Tick();
     EXPECT_EQ(out.fault, FaultCode::kLimitSwitch);
     for (int k = 0; k < 2000 && out.mode != SupervisorMode::kHeld; ++k) Tick();
     EXPECT_EQ(out.mode, SupervisorMode::kHeld);
   }
-  // One step with the switch following the position.
-  SupervisorOutput Step(int jog_axis = -1, double jog_v = 0.0) {
-    in.jog_axis = jog_axis;
+  // One step with the switch following the position: without a jog request, or with one for `axis` at jog_v.
+  SupervisorOutput Step() { return Jog(false, kRightX, 0.0); }
+  SupervisorOutput Step(RigAxis axis, double jog_v) { return Jog(true, axis, jog_v); }
+  SupervisorOutput Jog(bool request, RigAxis axis, double jog_v) {
+    in.jog_request = request;
+    in.jog_axis = axis;
     in.jog_v_mps = jog_v;
-    in.axis[0].limit_max = in.axis[0].x_m >= 0.498;
+    in.axis[kRightX].limit_max = in.axis[kRightX].x_m >= 0.498;
     Tick();
-    in.jog_axis = -1;
+    in.jog_request = false;
     return out;
   }
 };
@@ -521,35 +529,39 @@ TEST(SupervisorJog, AJogAwayFromThePressedSwitchRunsCappedEndsPastTheReleaseAndA
   b.in.reset_request = true;
   b.Tick();
   ASSERT_TRUE(b.out.reset_refused) << "the switch is still pressed";
-  b.Step(0, -0.5);  // away from the max switch, asking for far more than the jog speed
+  b.Step(kRightX, -0.5);  // away from the max switch, asking for far more than the jog speed
   ASSERT_EQ(b.out.mode, SupervisorMode::kJogging);
   EXPECT_FALSE(b.out.jog_refused);
   EXPECT_EQ(b.out.fault, FaultCode::kLimitSwitch) << "the fault stays latched through the jog";
-  double max_speed = 0, release_x = 0, prev = b.out.v_cmd_mps[0];
+  double max_speed = 0, release_x = 0, prev = b.out.v_cmd_mps[kRightX];
   EXPECT_NEAR(prev, -5.0 * kT, 1e-12) << "the jog starts with one ramp step";
   bool released = false;
   int k = 0;
   for (; k < 5000 && b.out.mode == SupervisorMode::kJogging; ++k) {
     b.Step();
-    const double v = b.out.v_cmd_mps[0];
+    const double v = b.out.v_cmd_mps[kRightX];
     max_speed = std::max(max_speed, std::fabs(v));
     EXPECT_LE(v, 0.0) << "only away from the switch";
     EXPECT_LE(std::fabs(v - prev), 5.0 * kT + 1e-12) << "ramped";
     prev = v;
-    for (int i = 1; i < kNumAxes; ++i) EXPECT_EQ(b.out.v_cmd_mps[i], 0.0) << "the other axes hold";
-    if (!released && !b.in.axis[0].limit_max) {
+    for (RigAxis i : kRigAxes) {
+      if (i != kRightX) {
+        EXPECT_EQ(b.out.v_cmd_mps[i], 0.0) << "the other axes hold";
+      }
+    }
+    if (!released && !b.in.axis[kRightX].limit_max) {
       released = true;
-      release_x = b.in.axis[0].x_m;
+      release_x = b.in.axis[kRightX].x_m;
     }
   }
   EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
   EXPECT_NEAR(max_speed, b.p.jog_speed_mps, 1e-12) << "capped at the jog speed";
   ASSERT_TRUE(released);
-  const double past = release_x - b.in.axis[0].x_m;  // how far past the release point it stopped
+  const double past = release_x - b.in.axis[kRightX].x_m;  // how far past the release point it stopped
   EXPECT_GE(past, b.p.jog_margin_m);
   // It stops within one ramp of the margin: v^2 / (2 a) + one period at the jog speed.
   EXPECT_LE(past, b.p.jog_margin_m + b.p.jog_speed_mps * b.p.jog_speed_mps / 10.0 + 2 * b.p.jog_speed_mps * kT);
-  EXPECT_EQ(b.out.v_cmd_mps[0], 0.0);
+  EXPECT_EQ(b.out.v_cmd_mps[kRightX], 0.0);
   b.in.reset_request = true;
   b.Tick();
   EXPECT_FALSE(b.out.reset_refused);
@@ -558,11 +570,12 @@ TEST(SupervisorJog, AJogAwayFromThePressedSwitchRunsCappedEndsPastTheReleaseAndA
 
 TEST(SupervisorJog, TowardTheSwitchAnotherAxisAndNonFiniteRequestsAreRefused) {
   JogBench b;
-  for (const auto& [axis, v] : {std::pair<int, double>{0, 0.01}, {0, 0.0}, {0, kNaN}, {1, 0.01}, {1, -0.01}, {7, -0.01}}) {
+  for (const auto& [axis, v] : {std::pair<RigAxis, double>{kRightX, 0.01}, {kRightX, 0.0}, {kRightX, kNaN},
+                                {kRightZ, 0.01}, {kRightZ, -0.01}}) {
     b.Step(axis, v);
-    EXPECT_TRUE(b.out.jog_refused) << "axis " << axis << " v " << v;
+    EXPECT_TRUE(b.out.jog_refused) << RigAxisName(axis) << " v " << v;
     EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
-    for (double c : b.out.v_cmd_mps) EXPECT_EQ(c, 0.0);
+    for (RigAxis a : kRigAxes) EXPECT_EQ(b.out.v_cmd_mps[a], 0.0);
   }
 }
 
@@ -573,21 +586,22 @@ TEST(SupervisorJog, RefusedInAnyOtherFaultStateOrMode) {
     b.in.estop_pressed = false;
     b.Tick();
     ASSERT_EQ(b.out.present_mask, FaultBit(FaultCode::kLimitSwitch)) << "only the switch is present now";
-    b.Step(0, -0.01);
+    b.Step(kRightX, -0.01);
     EXPECT_TRUE(b.out.jog_refused);
     EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
   }
   {  // another cause present now
     JogBench b;
-    b.in.axis[2].drive_fault = true;
-    b.Step(0, -0.01);
+    b.in.axis[kLeftX].drive_fault = true;
+    b.Step(kRightX, -0.01);
     EXPECT_TRUE(b.out.jog_refused);
     EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
   }
   {  // active, not held
     Bench b;
     b.Activate();
-    b.in.jog_axis = 0;
+    b.in.jog_request = true;
+    b.in.jog_axis = kRightX;
     b.in.jog_v_mps = -0.01;
     b.Tick();
     EXPECT_TRUE(b.out.jog_refused);
@@ -598,16 +612,16 @@ TEST(SupervisorJog, RefusedInAnyOtherFaultStateOrMode) {
 TEST(SupervisorJog, AnotherCauseOrAStopDuringTheJogStartsTheSafeStop) {
   for (int variant = 0; variant < 2; ++variant) {
     JogBench b;
-    b.Step(0, -0.02);
+    b.Step(kRightX, -0.02);
     for (int k = 0; k < 30; ++k) b.Step();
     ASSERT_EQ(b.out.mode, SupervisorMode::kJogging);
-    const double v0 = b.out.v_cmd_mps[0];
+    const double v0 = b.out.v_cmd_mps[kRightX];
     ASSERT_LT(v0, 0.0);
     if (variant == 0) b.in.estop_pressed = true; else b.in.stop_request = StopCause::kOperator;
     b.Step();
     b.in.stop_request = StopCause::kNone;
     EXPECT_EQ(b.out.mode, SupervisorMode::kStopping) << variant;
-    EXPECT_NEAR(b.out.v_cmd_mps[0], std::min(0.0, v0 + 5.0 * kT), 1e-12) << "ramps down from the jog speed";
+    EXPECT_NEAR(b.out.v_cmd_mps[kRightX], std::min(0.0, v0 + 5.0 * kT), 1e-12) << "ramps down from the jog speed";
     for (int k = 0; k < 1000 && b.out.mode == SupervisorMode::kStopping; ++k) b.Step();
     EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
   }
@@ -615,13 +629,13 @@ TEST(SupervisorJog, AnotherCauseOrAStopDuringTheJogStartsTheSafeStop) {
 
 TEST(SupervisorJog, AStuckSwitchEndsTheJogAfterItsTravelCap) {
   JogBench b;
-  b.Step(0, -0.02);
+  b.Step(kRightX, -0.02);
   for (int k = 0; k < 20000 && b.out.mode == SupervisorMode::kJogging; ++k) {
-    b.in.axis[0].limit_max = true;  // never opens
+    b.in.axis[kRightX].limit_max = true;  // never opens
     b.Tick();
   }
   EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);
-  EXPECT_NEAR(0.499 - b.in.axis[0].x_m, b.p.jog_max_travel_m, 0.001);
+  EXPECT_NEAR(0.499 - b.in.axis[kRightX].x_m, b.p.jog_max_travel_m, 0.001);
   b.in.reset_request = true;
   b.Tick();
   EXPECT_TRUE(b.out.reset_refused) << "still pressed";

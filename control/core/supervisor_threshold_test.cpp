@@ -18,13 +18,15 @@
 namespace forcebot::control {
 namespace {
 
+constexpr RigAxis kRightX{Foot::kRight, Axis::kX}, kRightZ{Foot::kRight, Axis::kZ};
+constexpr RigAxis kLeftX{Foot::kLeft, Axis::kX}, kLeftZ{Foot::kLeft, Axis::kZ};
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 SupervisorParams Limits() {
   SupervisorParams p;
-  for (int i = 0; i < kNumAxes; ++i) {
-    p.axis[static_cast<std::size_t>(i)] =
-        i % 2 ? AxisLimits{0.0, 0.5, 0.02, 0.48} : AxisLimits{-0.5, 0.5, -0.48, 0.48};
+  for (RigAxis i : kRigAxes) {
+    p.axis[i] = i.axis == Axis::kZ ? AxisLimits{0.0, 0.5, 0.02, 0.48} : AxisLimits{-0.5, 0.5, -0.48, 0.48};
   }
   return p;
 }
@@ -38,7 +40,7 @@ SupervisorInput Healthy(double t_s) {
     s.t_s = t_s;
     s.force_z_N = -300.0;
   }
-  for (int i = 0; i < kNumAxes; ++i) in.axis[static_cast<std::size_t>(i)].x_m = i % 2 ? 0.25 : 0.0;
+  for (RigAxis i : kRigAxes) in.axis[i].x_m = i.axis == Axis::kZ ? 0.25 : 0.0;
   return in;
 }
 
@@ -63,10 +65,10 @@ TEST(SupervisorThreshold, SensorStaleOnlyPastTheTimeout) {
   const SupervisorParams p = Limits();
   const SupervisorState s;
   SupervisorInput in = Healthy(p.sensor_timeout_s);
-  in.sensor[1].t_s = 0.0;
+  in.sensor[Foot::kLeft].t_s = 0.0;
   EXPECT_FALSE(Trips(p, s, in, FaultCode::kSensorStale));
   in = Healthy(std::nextafter(p.sensor_timeout_s, kInf));
-  in.sensor[1].t_s = 0.0;
+  in.sensor[Foot::kLeft].t_s = 0.0;
   EXPECT_TRUE(Trips(p, s, in, FaultCode::kSensorStale));
 }
 
@@ -83,31 +85,31 @@ TEST(SupervisorThreshold, OverspeedOutOfWorkspaceAndForceRangeExactlyAtTheirLimi
   const SupervisorParams p = Limits();
   const SupervisorState s;
   const double v_max = p.max_actuator_speed_mps + p.overspeed_margin_mps;
-  for (int i = 0; i < kNumAxes; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+  for (RigAxis i : kRigAxes) {
+    const RigAxis k = i;
     for (double sign : {1.0, -1.0}) {
       SupervisorInput in = Healthy(0.5);
       in.axis[k].v_mps = sign * v_max;
-      EXPECT_FALSE(Trips(p, s, in, FaultCode::kOverspeed)) << i;
+      EXPECT_FALSE(Trips(p, s, in, FaultCode::kOverspeed)) << RigAxisName(i);
       in.axis[k].v_mps = sign * std::nextafter(v_max, kInf);
-      EXPECT_TRUE(Trips(p, s, in, FaultCode::kOverspeed)) << i;
+      EXPECT_TRUE(Trips(p, s, in, FaultCode::kOverspeed)) << RigAxisName(i);
     }
     const double hi = p.axis[k].hard_max_m + p.hard_limit_tolerance_m;
     const double lo = p.axis[k].hard_min_m - p.hard_limit_tolerance_m;
     SupervisorInput in = Healthy(0.5);
     in.axis[k].x_m = hi;
-    EXPECT_FALSE(Trips(p, s, in, FaultCode::kOutOfWorkspace)) << i;
+    EXPECT_FALSE(Trips(p, s, in, FaultCode::kOutOfWorkspace)) << RigAxisName(i);
     in.axis[k].x_m = std::nextafter(hi, kInf);
-    EXPECT_TRUE(Trips(p, s, in, FaultCode::kOutOfWorkspace)) << i;
+    EXPECT_TRUE(Trips(p, s, in, FaultCode::kOutOfWorkspace)) << RigAxisName(i);
     in.axis[k].x_m = lo;
-    EXPECT_FALSE(Trips(p, s, in, FaultCode::kOutOfWorkspace)) << i;
+    EXPECT_FALSE(Trips(p, s, in, FaultCode::kOutOfWorkspace)) << RigAxisName(i);
     in.axis[k].x_m = std::nextafter(lo, -kInf);
-    EXPECT_TRUE(Trips(p, s, in, FaultCode::kOutOfWorkspace)) << i;
+    EXPECT_TRUE(Trips(p, s, in, FaultCode::kOutOfWorkspace)) << RigAxisName(i);
   }
-  for (int foot = 0; foot < kNumFeet; ++foot) {
+  for (Foot foot : kFeet) {
     for (bool z : {false, true}) {
       SupervisorInput in = Healthy(0.5);
-      double& f = z ? in.sensor[static_cast<std::size_t>(foot)].force_z_N : in.sensor[static_cast<std::size_t>(foot)].force_x_N;
+      double& f = z ? in.sensor[foot].force_z_N : in.sensor[foot].force_x_N;
       f = -p.sensor_max_force_N;
       EXPECT_FALSE(Trips(p, s, in, FaultCode::kSensorOutOfRange));
       f = std::nextafter(-p.sensor_max_force_N, -kInf);
@@ -120,7 +122,7 @@ TEST(SupervisorThreshold, SpeedClampsExactlyAtTheirLimits) {
   const SupervisorParams p = Limits();
   EXPECT_EQ(LimitWalkSpeed(p, p.max_walking_speed_mps), p.max_walking_speed_mps);
   EXPECT_EQ(LimitWalkSpeed(p, std::nextafter(p.max_walking_speed_mps, kInf)), p.max_walking_speed_mps);
-  const AxisLimits& lim = p.axis[0];
+  const AxisLimits& lim = p.axis[kRightX];
   EXPECT_EQ(LimitAxisCommand(p, lim, p.max_actuator_speed_mps, 0.0), p.max_actuator_speed_mps);
   EXPECT_EQ(LimitAxisCommand(p, lim, -2.0, 0.0), -p.max_actuator_speed_mps);
   // At the soft limit, nothing further toward it; away from it, the request passes.
@@ -141,9 +143,9 @@ struct Loop {
     in.estop_heartbeat_t_s = t;
     for (auto& sen : in.sensor) sen.t_s = t;
     const SupervisorOutput out = control::Step(p, s, in);
-    for (int i = 0; i < kNumAxes; ++i) {
-      auto& a = in.axis[static_cast<std::size_t>(i)];
-      a.v_mps = out.v_cmd_mps[static_cast<std::size_t>(i)];
+    for (RigAxis i : kRigAxes) {
+      auto& a = in.axis[i];
+      a.v_mps = out.v_cmd_mps[i];
       a.x_m += a.v_mps * dt_s;
     }
     in.activate_request = false;
@@ -156,17 +158,17 @@ TEST(SupervisorThreshold, AStopThatBeginsNearASoftLimitStillBrakesBeforeIt) {
   // 2 cm from the soft limit (its measured position, e.g. after a lagging or slipping axis) in the step a
   // fault starts the stop. The stop ramp alone (5 m/s^2 from 1 m/s) would need 0.1 m; the soft-limit law,
   // |v| <= sqrt(2 a d), still applies while stopping, so the axis brakes harder and stops at the limit.
-  for (int axis = 0; axis < kNumAxes; ++axis) {
+  for (RigAxis axis : kRigAxes) {
     for (double dir : {1.0, -1.0}) {
       Loop l;
-      const std::size_t k = static_cast<std::size_t>(axis);
+      const RigAxis k = axis;
       const AxisLimits lim = l.p.axis[k];
       l.in.activate_request = true;
       l.Step();
-      for (auto& a : l.in.axis) a.v_request_mps = 0.0;
+      for (RigAxis a : kRigAxes) l.in.axis[a].v_request_mps = 0.0;
       l.in.axis[k].v_request_mps = dir * 1.0;
       l.Step();
-      ASSERT_DOUBLE_EQ(l.s.v_cmd_mps[k], dir * 1.0) << "axis " << axis << ": not yet at full speed";
+      ASSERT_DOUBLE_EQ(l.s.v_cmd_mps[k], dir * 1.0) << RigAxisName(axis) << ": not yet at full speed";
       const double soft = dir > 0 ? lim.soft_max_m : lim.soft_min_m;
       l.in.axis[k].x_m = soft - dir * 0.02;
       l.in.estop_pressed = true;
@@ -176,10 +178,10 @@ TEST(SupervisorThreshold, AStopThatBeginsNearASoftLimitStillBrakesBeforeIt) {
         const SupervisorOutput out = l.Step();
         EXPECT_EQ(out.mode == SupervisorMode::kStopping || out.mode == SupervisorMode::kHeld, true);
         EXPECT_LE(std::fabs(out.v_cmd_mps[k]), std::sqrt(2.0 * l.p.stop_decel_mps2 * std::max(d, 0.0)) + 1e-12)
-            << "axis " << axis << " dir " << dir << " step " << n;
+            << RigAxisName(axis) << " dir " << dir << " step " << n;
         worst_overrun = std::max(worst_overrun, dir * (l.in.axis[k].x_m - soft));
       }
-      EXPECT_LE(worst_overrun, 1e-3) << "axis " << axis << " dir " << dir << " passed its soft limit";
+      EXPECT_LE(worst_overrun, 1e-3) << RigAxisName(axis) << " dir " << dir << " passed its soft limit";
       EXPECT_EQ(l.s.mode, SupervisorMode::kHeld);
     }
   }
@@ -189,21 +191,21 @@ TEST(SupervisorThreshold, AStallGapDuringAStopCarriesOneCommandTimeoutOfRampAtMo
   Loop l;
   l.in.activate_request = true;
   l.Step();
-  for (auto& a : l.in.axis) a.v_request_mps = 0.6;
+  for (RigAxis a : kRigAxes) l.in.axis[a].v_request_mps = 0.6;
   for (int n = 0; n < 5; ++n) l.Step();
   l.in.estop_pressed = true;
   l.Step();
   ASSERT_EQ(l.s.mode, SupervisorMode::kStopping);
-  const double before = l.s.v_cmd_mps[0];
+  const double before = l.s.v_cmd_mps[kRightX];
   ASSERT_GT(before, 0.5);
   // The loop stalls for 50 ms (five command timeouts). The next ramp step drops the command by
   // a x command_timeout_s, not by a x 50 ms: no jump toward zero after a gap.
   l.Step(0.05);
-  EXPECT_NEAR(l.s.v_cmd_mps[0], before - l.p.stop_decel_mps2 * l.p.command_timeout_s, 1e-12);
+  EXPECT_NEAR(l.s.v_cmd_mps[kRightX], before - l.p.stop_decel_mps2 * l.p.command_timeout_s, 1e-12);
   // And the ramp goes on at one period per step afterwards.
-  const double after_gap = l.s.v_cmd_mps[0];
+  const double after_gap = l.s.v_cmd_mps[kRightX];
   l.Step();
-  EXPECT_NEAR(l.s.v_cmd_mps[0], after_gap - l.p.stop_decel_mps2 * 1e-3, 1e-12);
+  EXPECT_NEAR(l.s.v_cmd_mps[kRightX], after_gap - l.p.stop_decel_mps2 * 1e-3, 1e-12);
 }
 
 // ---- gait phase hysteresis, exactly at both edges ----

@@ -22,33 +22,33 @@ struct IdealGantries {
   ControllerOutput out;
   double t = 0.0;
   double tau_s = 0.004;
-  std::array<double, kNumFeet> fx_N{};
-  std::array<double, kNumFeet> fz_N{};
+  PerFoot<double> fx_N{};
+  PerFoot<double> fz_N{};
 
   explicit IdealGantries(const ControllerParams& params) : p(params), s(MakeState(params, 0.0)) {
     for (auto& f : in.foot) f = FootMeasurement{};
-    in.foot[kRight].x_m = -0.15;
-    in.foot[kLeft].x_m = 0.15;
+    in.foot[Foot::kRight].x_m = -0.15;
+    in.foot[Foot::kLeft].x_m = 0.15;
     for (auto& f : in.foot) f.z_m = p.terrain.ground_z_m;
   }
-  const FootMeasurement& Foot(int i) const { return in.foot[static_cast<std::size_t>(i)]; }
+  const FootMeasurement& Measured(Foot f) const { return in.foot[f]; }
 
   // One control cycle: measurements stamped at t, the step, then the platforms move for one period.
   const ControllerOutput& Tick() {
     t += p.period_s;
     in.t_s = t;
     in.estop_heartbeat_t_s = std::floor(t / 0.1 + 1e-9) * 0.1;
-    for (int i = 0; i < kNumFeet; ++i) {
-      FootMeasurement& f = in.foot[static_cast<std::size_t>(i)];
+    for (Foot i : kFeet) {
+      FootMeasurement& f = in.foot[i];
       f.sensor_t_s = t;
-      f.force_x_N = fx_N[static_cast<std::size_t>(i)];
-      f.force_z_N = fz_N[static_cast<std::size_t>(i)];
+      f.force_x_N = fx_N[i];
+      f.force_z_N = fz_N[i];
     }
     out = Step(p, s, in);
     const double a = tau_s > 0.0 ? 1.0 - std::exp(-p.period_s / tau_s) : 1.0;
-    for (int i = 0; i < kNumFeet; ++i) {
-      FootMeasurement& f = in.foot[static_cast<std::size_t>(i)];
-      const FootOutput& o = out.foot[static_cast<std::size_t>(i)];
+    for (Foot i : kFeet) {
+      FootMeasurement& f = in.foot[i];
+      const FootOutput& o = out.foot[i];
       f.vx_mps += a * (o.vx_cmd_mps - f.vx_mps);
       f.vz_mps += a * (o.vz_cmd_mps - f.vz_mps);
       f.x_m += f.vx_mps * p.period_s;
@@ -70,7 +70,7 @@ struct IdealGantries {
 
 struct VirtualUser {
   enum class Leg { kLoaded, kPull, kSwing, kLand };
-  std::array<Leg, kNumFeet> leg{Leg::kLoaded, Leg::kLoaded};
+  PerFoot<Leg> leg{{Leg::kLoaded, Leg::kLoaded}};
   double weight_N = 700.0;
   double push_x_N = 0.0;       // x force of a loaded foot on its platform (< 0 pushes back: speeds a dynamic belt)
   double x_target_m = 0.25;    // swing the foot forward to here
@@ -79,10 +79,9 @@ struct VirtualUser {
   // Sets the rig's forces from the legs' states and what the controller last reported.
   void Apply(IdealGantries& r) {
     int loaded = 0;
-    for (int i = 0; i < kNumFeet; ++i) loaded += leg[static_cast<std::size_t>(i)] == Leg::kLoaded;
-    for (int i = 0; i < kNumFeet; ++i) {
-      const std::size_t k = static_cast<std::size_t>(i);
-      const FootMeasurement& f = r.Foot(i);
+    for (Leg l : leg) loaded += l == Leg::kLoaded;
+    for (Foot k : kFeet) {
+      const FootMeasurement& f = r.Measured(k);
       const FootOutput& o = r.out.foot[k];
       const double h = f.z_m - o.ground_z_m;
       switch (leg[k]) {
@@ -110,14 +109,14 @@ struct VirtualUser {
   }
 
   // Steps foot i: pull, swing, land. Returns true when the controller reported its heel strike within timeout_s.
-  bool TakeStep(IdealGantries& r, int i, double timeout_s = 3.0) {
-    leg[static_cast<std::size_t>(i)] = Leg::kPull;
+  bool TakeStep(IdealGantries& r, Foot i, double timeout_s = 3.0) {
+    leg[i] = Leg::kPull;
     const double t_end = r.t + timeout_s;
     while (r.t < t_end) {
       Apply(r);
       r.Tick();
-      if (r.out.foot[static_cast<std::size_t>(i)].heel_strike) {
-        leg[static_cast<std::size_t>(i)] = Leg::kLoaded;
+      if (r.out.foot[i].heel_strike) {
+        leg[i] = Leg::kLoaded;
         return true;
       }
     }

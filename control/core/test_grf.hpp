@@ -9,12 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "control/common/rig_axes.hpp"
+
 namespace forcebot::control::test {
 
 struct GrfSample {
   double t_s = 0.0;
-  double fx_N[2] = {0.0, 0.0};  // [right, left], lab x (forward), on the foot
-  double fy_N[2] = {0.0, 0.0};  // lab y (up), on the foot
+  PerFoot<double> fx_N{};  // lab x (forward), on the foot
+  PerFoot<double> fy_N{};  // lab y (up), on the foot
 };
 
 // columns: the names of right vx, right vy, left vx, left vy.
@@ -47,10 +49,10 @@ inline std::vector<GrfSample> ReadGrf(const std::string& path, const std::string
     if (v.size() < names.size()) continue;
     GrfSample s;
     s.t_s = v[0];
-    s.fx_N[0] = v[c[0]];
-    s.fy_N[0] = v[c[1]];
-    s.fx_N[1] = v[c[2]];
-    s.fy_N[1] = v[c[3]];
+    s.fx_N[Foot::kRight] = v[c[0]];
+    s.fy_N[Foot::kRight] = v[c[1]];
+    s.fx_N[Foot::kLeft] = v[c[2]];
+    s.fy_N[Foot::kLeft] = v[c[3]];
     out.push_back(s);
   }
   return out;
@@ -68,7 +70,7 @@ inline GrfSample GrfAt(const std::vector<GrfSample>& g, double t_s) {
   const double u = (t_s - g[lo].t_s) / (g[hi].t_s - g[lo].t_s);
   GrfSample s;
   s.t_s = t_s;
-  for (int i = 0; i < 2; ++i) {
+  for (Foot i : kFeet) {
     s.fx_N[i] = g[lo].fx_N[i] + u * (g[hi].fx_N[i] - g[lo].fx_N[i]);
     s.fy_N[i] = g[lo].fy_N[i] + u * (g[hi].fy_N[i] - g[lo].fy_N[i]);
   }

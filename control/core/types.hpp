@@ -1,8 +1,10 @@
-// Small shared types of the 1 kHz control core (control/core): gait phase, foot and axis indices.
-// Rig frame: x forward, z up; foot 0 is the right foot, foot 1 the left (log columns r_*, l_*).
+// Small shared types of the 1 kHz control core (control/core): the gait phase. Feet and axes are the common
+// vocabulary of control/common/rig_axes.hpp (Foot, Axis, RigAxis, PerFoot / PerAxis / PerRigAxis).
 #pragma once
 
 #include <cstdint>
+
+#include "control/common/rig_axes.hpp"
 
 namespace forcebot::control {
 
@@ -10,15 +12,5 @@ namespace forcebot::control {
 enum class Phase : std::uint8_t { kSwing = 0, kStance = 1 };
 
 inline const char* PhaseName(Phase p) noexcept { return p == Phase::kStance ? "stance" : "swing"; }
-
-constexpr int kRight = 0;
-constexpr int kLeft = 1;
-constexpr int kNumFeet = 2;
-
-// Axis order used wherever the four actuated axes are listed: index = 2 * foot + axis.
-constexpr int kAxisX = 0;
-constexpr int kAxisZ = 1;
-constexpr int kNumAxes = 4;
-constexpr int AxisIndex(int foot, int axis) noexcept { return 2 * foot + axis; }
 
 }  // namespace forcebot::control

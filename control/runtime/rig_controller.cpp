@@ -7,9 +7,9 @@ namespace forcebot::runtime {
 
 void ToControllerInput(const RigReadings& r, control::ControllerInput& in) noexcept {
   in.t_s = r.t_s;
-  for (int f = 0; f < control::kNumFeet; ++f) {
-    const FootReading& fr = r.foot[f];
-    control::FootMeasurement& m = in.foot[static_cast<std::size_t>(f)];
+  for (Foot f : kFeet) {
+    const FootReading& fr = r.foot[Index(f)];
+    control::FootMeasurement& m = in.foot[f];
     m.force_x_N = fr.force.fx_N;
     m.force_z_N = fr.force.fz_N;
     m.sensor_t_s = fr.force.valid ? fr.force.stamp_s : -std::numeric_limits<double>::infinity();
@@ -32,21 +32,20 @@ void ToControllerInput(const RigReadings& r, control::ControllerInput& in) noexc
 
 void ToRigCommands(const control::ControllerOutput& out, RigCommands& c) noexcept {
   c.t_s = 0;
-  for (int f = 0; f < control::kNumFeet; ++f) {
-    const auto& fo = out.foot[static_cast<std::size_t>(f)];
-    c.axis[control::AxisIndex(f, control::kAxisX)] = {fo.vx_cmd_mps, true};
-    c.axis[control::AxisIndex(f, control::kAxisZ)] = {fo.vz_cmd_mps, true};
+  for (Foot f : kFeet) {
+    const auto& fo = out.foot[f];
+    c.axis[RigAxis{f, Axis::kX}.Ordinal()] = {fo.vx_cmd_mps, true};
+    c.axis[RigAxis{f, Axis::kZ}.Ordinal()] = {fo.vz_cmd_mps, true};
   }
 }
 
 RigLogRow MakeLogRow(const RigReadings& r, const control::ControllerOutput& out) noexcept {
   RigLogRow row;
   row.t_s = r.t_s;
-  RigLogFoot* feet[2] = {&row.r, &row.l};
-  for (int f = 0; f < 2; ++f) {
-    const FootReading& fr = r.foot[f];
-    const auto& fo = out.foot[static_cast<std::size_t>(f)];
-    RigLogFoot& lf = *feet[f];
+  for (Foot f : kFeet) {
+    const FootReading& fr = r.foot[Index(f)];
+    const auto& fo = out.foot[f];
+    RigLogFoot& lf = f == Foot::kRight ? row.r : row.l;
     lf.phase = fo.phase == control::Phase::kStance ? 1 : 0;
     lf.fx_N = fr.force.fx_N;
     lf.fz_N = fr.force.fz_N;
@@ -96,7 +95,9 @@ bool RigController::Cycle(double t_s, const RigReadings& readings, RigCommands& 
   in_.activate_request = activate_.exchange(false, std::memory_order_relaxed);
   in_.reset_request = reset_.exchange(false, std::memory_order_relaxed);
   in_.stop_request = static_cast<control::StopCause>(stop_.exchange(0, std::memory_order_relaxed));
-  in_.jog_axis = jog_axis_.exchange(-1, std::memory_order_acquire);
+  const int jog = jog_axis_.exchange(-1, std::memory_order_acquire);
+  in_.jog_request = jog >= 0;
+  in_.jog_axis = RigAxisFromOrdinal(static_cast<std::size_t>(jog >= 0 ? jog : 0));
   in_.jog_v_mps = jog_v_mps_.load(std::memory_order_relaxed);
   in_.next_step_height_m = next_step_height_m_.load(std::memory_order_relaxed);
   if (hook_) {

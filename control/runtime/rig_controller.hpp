@@ -60,11 +60,11 @@ class RigController {
   void RequestStop(control::StopCause cause) noexcept {
     stop_.store(static_cast<std::uint8_t>(cause), std::memory_order_relaxed);
   }
-  // Limit-switch recovery (operator): jog `axis` (0..3) off its pressed switch at v_mps (away from it; the supervisor
+  // Limit-switch recovery (operator): jog `axis` off its pressed switch at v_mps (away from it; the supervisor
   // caps the speed and refuses anything its rules do not allow, see supervisor.hpp). Taken at the next cycle.
-  void RequestJog(int axis, double v_mps) noexcept {
+  void RequestJog(RigAxis axis, double v_mps) noexcept {
     jog_v_mps_.store(v_mps, std::memory_order_relaxed);
-    jog_axis_.store(axis, std::memory_order_release);
+    jog_axis_.store(static_cast<int>(axis.Ordinal()), std::memory_order_release);
   }
   // A next-step height from the VR engine (metres above the ground); taken at the next cycle.
   void SetNextStepHeight(double h_m) noexcept { next_step_height_m_.store(h_m, std::memory_order_relaxed); }
@@ -84,7 +84,7 @@ class RigController {
   control::ControllerOutput out_{};
   std::atomic<bool> activate_{false}, reset_{false};
   std::atomic<std::uint8_t> stop_{0};
-  std::atomic<int> jog_axis_{-1};
+  std::atomic<int> jog_axis_{-1};  // RigAxis::Ordinal() of a pending jog request, -1: none
   std::atomic<double> jog_v_mps_{0.0};
   std::atomic<double> next_step_height_m_;
   CycleHook* hook_ = nullptr;

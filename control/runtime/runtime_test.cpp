@@ -213,11 +213,11 @@ TEST(Glue, ReadingsAndHealthReachTheSupervisorUnjudged) {
   r.foot[1].force = {1, 0, -400, 0, 0, 0, 0.5, 7, 0x80, {HealthLevel::kFault, 7, "ati_eeprom_failure"}, true};
   control::ControllerInput in{};
   ToControllerInput(r, in);
-  EXPECT_TRUE(std::isinf(in.foot[0].sensor_t_s));  // never arrived: the supervisor sees it stale
-  EXPECT_DOUBLE_EQ(in.foot[1].force_x_N, 1.0);     // no layer below the supervisor turns a value into NaN
-  EXPECT_DOUBLE_EQ(in.foot[1].force_z_N, -400.0);
-  EXPECT_EQ(in.foot[1].sensor_health.level, HealthLevel::kFault);
-  EXPECT_STREQ(in.foot[1].sensor_health.cause_name, "ati_eeprom_failure");
+  EXPECT_TRUE(std::isinf(in.foot[Foot::kRight].sensor_t_s));  // never arrived: the supervisor sees it stale
+  EXPECT_DOUBLE_EQ(in.foot[Foot::kLeft].force_x_N, 1.0);     // no layer below the supervisor turns a value into NaN
+  EXPECT_DOUBLE_EQ(in.foot[Foot::kLeft].force_z_N, -400.0);
+  EXPECT_EQ(in.foot[Foot::kLeft].sensor_health.level, HealthLevel::kFault);
+  EXPECT_STREQ(in.foot[Foot::kLeft].sensor_health.cause_name, "ati_eeprom_failure");
   r.io = {HealthLevel::kFault, 1, "bus_off"};
   ToControllerInput(r, in);
   EXPECT_EQ(in.io.level, HealthLevel::kFault);
@@ -254,8 +254,8 @@ control::ControllerParams TestParams() {
 // The supervisor's word reaches the drives, and drives stay enabled (holding) in every mode.
 TEST(Glue, CommandsKeepDrivesEnabledAndFollowTheOutput) {
   control::ControllerOutput out{};
-  out.foot[0].vx_cmd_mps = -0.4;
-  out.foot[1].vz_cmd_mps = 0.2;
+  out.foot[Foot::kRight].vx_cmd_mps = -0.4;
+  out.foot[Foot::kLeft].vz_cmd_mps = 0.2;
   RigCommands c{};
   ToRigCommands(out, c);
   EXPECT_DOUBLE_EQ(c.axis[0].velocity_mps, -0.4);

@@ -66,9 +66,10 @@ void VrLink::AfterStep(double t_s, const runtime::RigReadings& r, const control:
   s.seq = ++seq_;
   s.t_s = t_s;
   s.mono_s = runtime::MonotonicNow_s();
-  for (std::size_t f = 0; f < 2; ++f) {
+  for (Foot foot : kFeet) {
+    const std::size_t f = Index(foot);
     const runtime::FootReading& fr = r.foot[f];
-    const control::FootOutput& fo = out.foot[f];
+    const control::FootOutput& fo = out.foot[foot];
     FootSnapshot& fs = s.feet[f];
     fs.x_m = fr.x.position_m;
     fs.z_m = fr.z.position_m;

@@ -228,8 +228,8 @@ TEST(VrLink, SnapshotCarriesTheCycleAndEveryEventInOrder) {
   std::uint64_t strikes = 0;
   for (int k = 0; k < 100; ++k) {
     r.foot[0].x.position_m = 0.001 * k;
-    out.foot[0].heel_strike = k % 3 == 0;
-    out.foot[0].event_t_s = 0.001 * k;
+    out.foot[Foot::kRight].heel_strike = k % 3 == 0;
+    out.foot[Foot::kRight].event_t_s = 0.001 * k;
     strikes += k % 3 == 0;
     link.AfterStep(0.001 * k, r, out);
   }

@@ -244,13 +244,15 @@ void RunClosedLoop(runtime::RigBackend& backend, sim::SimRig& rig, const control
         controller.Cycle(t_s, readings, commands);
         const control::ControllerOutput& out = controller.output();
         // The virtual user lands where the controller's virtual ground will be (terrain).
-        for (int f = 0; f < 2; ++f)
-          if (out.foot[static_cast<std::size_t>(f)].phase == control::Phase::kSwing)
-            rig.SetLandingHeight(f, out.foot[static_cast<std::size_t>(f)].ground_z_m);
+        for (Foot foot : kFeet) {
+          const int f = static_cast<int>(Index(foot));
+          if (out.foot[foot].phase == control::Phase::kSwing) rig.SetLandingHeight(f, out.foot[foot].ground_z_m);
+        }
         log.Append(runtime::MakeLogRow(readings, out));
-        for (int f = 0; f < 2; ++f) {
+        for (Foot foot : kFeet) {
+          const std::size_t f = Index(foot);
           r.true_stance[f].push_back(rig.truth().foot[f].stance ? 1 : 0);
-          r.ground_z_m[f].push_back(out.foot[static_cast<std::size_t>(f)].ground_z_m);
+          r.ground_z_m[f].push_back(out.foot[foot].ground_z_m);
         }
         r.mode.push_back(static_cast<int>(out.mode));
         if (r.stop_cause == control::StopCause::kNone && out.stop_cause != control::StopCause::kNone) {

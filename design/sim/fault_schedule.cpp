@@ -266,7 +266,7 @@ const profile::Axis& ProfileAxis(const profile::RigProfile& p, int axis) { retur
 // The soft-limit braking law may take a stop down faster than the ramp (the platform lags its command near a
 // limit): a command on the curve |v| = sqrt(2 a d), d = the distance to the soft limit it moves toward.
 bool OnBrakingCurve(const control::SupervisorParams& p, int axis, double v, double v_prev, double x_m) {
-  const control::AxisLimits& l = p.axis[static_cast<std::size_t>(axis)];
+  const control::AxisLimits& l = p.axis[RigAxisFromOrdinal(static_cast<std::size_t>(axis))];
   const double d = v_prev > 0 ? l.soft_max_m - x_m : x_m - l.soft_min_m;
   const double brake = d > 0 ? std::sqrt(2 * p.stop_decel_mps2 * d) : 0.0;
   return std::isfinite(x_m) && std::fabs(std::fabs(v) - brake) <= 1e-9;
@@ -360,7 +360,7 @@ void PropertyChecker::Observe(double t_loop_s, double t, double t_prev, const ru
     }
     if (!drive_ok_[static_cast<std::size_t>(a)]) continue;
     const runtime::AxisReading& ar = Axis(plant, a);
-    const control::AxisLimits& lim = params_.supervisor.axis[static_cast<std::size_t>(a)];
+    const control::AxisLimits& lim = params_.supervisor.axis[RigAxisFromOrdinal(static_cast<std::size_t>(a))];
     if (cycle_ == 0) x_start_[a] = ar.position_m;
     const bool started_inside = x_start_[a] >= lim.soft_min_m && x_start_[a] <= lim.soft_max_m;
     if (started_inside) {

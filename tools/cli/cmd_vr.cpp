@@ -46,7 +46,8 @@ struct PlayFlags {
 void RowToCycle(const runtime::RigLogTable& t, std::size_t i, runtime::RigReadings& r, control::ControllerOutput& out) {
   static const char* const kFoot[2] = {"r_", "l_"};
   r.t_s = t.Column("t_s")[i];
-  for (std::size_t f = 0; f < 2; ++f) {
+  for (Foot foot : kFeet) {
+    const std::size_t f = Index(foot);
     const std::string p = kFoot[f];
     r.foot[f].x.position_m = t.Column(p + "x_m")[i];
     r.foot[f].z.position_m = t.Column(p + "z_m")[i];
@@ -56,7 +57,7 @@ void RowToCycle(const runtime::RigLogTable& t, std::size_t i, runtime::RigReadin
     r.foot[f].force.fz_N = t.Column(p + "fz_N")[i];
     const bool stance = t.Column(p + "phase")[i] > 0.5;
     const bool was = i == 0 ? stance : t.Column(p + "phase")[i - 1] > 0.5;
-    control::FootOutput& fo = out.foot[f];
+    control::FootOutput& fo = out.foot[foot];
     fo.phase = stance ? control::Phase::kStance : control::Phase::kSwing;
     fo.heel_strike = stance && !was;
     fo.toe_off = !stance && was;
