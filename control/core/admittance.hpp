@@ -3,6 +3,7 @@
 // v_mps (m/s). Continuous law (paper eq. 1-4): m_v dv/dt + c_v v = f, i.e. Y_v(s) = 1 / (m_v s + c_v).
 // Templated on the scalar type T so the fitting code (Ceres Jets) differentiates exactly what the rig runs;
 // the parameters that a fit may vary (mass, damping) are T, the limits and switches are double.
+// Speed is not clamped here: the safety supervisor alone limits each axis's speed (supervisor.hpp).
 // No allocation, no exceptions, no clock: the step is handed dt_s.
 #pragma once
 
@@ -37,7 +38,6 @@ struct AdmittanceParamsT {
   T transition_damping_Ns_per_m = T(0.0);
   double transition_window_s = 0.0;
   Discretisation discretisation = Discretisation::kZoh;
-  double max_speed_mps = 0.0;    // |v| limit; <= 0: none
   double max_accel_mps2 = 0.0;   // |v(k) - v(k-1)| <= max_accel T; <= 0: none
 };
 
@@ -55,7 +55,6 @@ struct AdmittanceInputT {
 template <typename T>
 struct AdmittanceOutputT {
   T v_mps = T(0.0);
-  bool speed_limited = false;
   bool accel_limited = false;
   bool transition_gains = false;  // the scheduled (transition) gains were used this step
 };
@@ -78,8 +77,8 @@ bool UsesTransitionGains(const AdmittanceParamsT<T>& p, double time_since_phase_
 //                     where (1 - e^(-a)) / c = -expm1(-a) / c -> T / m as c -> 0 (then v(k) = v(k-1) + T f / m)
 //   backward Euler:   m (v(k) - v(k-1)) / T + c v(k) = f   =>   v(k) = (m v(k-1) + T f) / (m + c T)
 //   forward Euler:    v(k) = v(k-1) + T (f - c v(k-1)) / m            (paper eq. 6)
-// then the limits, and the state keeps the limited value (no wind-up):
-//   v(k) = clamp(v(k), v(k-1) - A T, v(k-1) + A T),   v(k) = clamp(v(k), -V, V)
+// then the acceleration limit, and the state keeps the limited value (no wind-up):
+//   v(k) = clamp(v(k), v(k-1) - A T, v(k-1) + A T)
 template <typename T>
 AdmittanceOutputT<T> Step(const AdmittanceParamsT<T>& p, AdmittanceStateT<T>& s, const AdmittanceInputT<T>& in,
                           double dt_s) noexcept {
@@ -115,15 +114,6 @@ AdmittanceOutputT<T> Step(const AdmittanceParamsT<T>& p, AdmittanceStateT<T>& s,
     } else if (v - v_prev < -dv_max) {
       v = v_prev - dv_max;
       out.accel_limited = true;
-    }
-  }
-  if (p.max_speed_mps > 0.0) {
-    if (v > p.max_speed_mps) {
-      v = T(p.max_speed_mps);
-      out.speed_limited = true;
-    } else if (v < -p.max_speed_mps) {
-      v = T(-p.max_speed_mps);
-      out.speed_limited = true;
     }
   }
   s.v_mps = v;

@@ -151,31 +151,28 @@ TEST(Admittance, ForwardEulerRingsAboveOneAndDivergesAboveTwoWhileZohDoesNot) {
   }
 }
 
-TEST(Admittance, SpeedAndAccelerationLimitsHoldAndDoNotWindUp) {
+TEST(Admittance, AccelerationLimitHoldsAndDoesNotWindUp) {
   AdmittanceParams p = Gains(8.0, 4.0, Discretisation::kZoh);
-  p.max_speed_mps = 1.0;
   p.max_accel_mps2 = 20.0;
   AdmittanceState s;
   const double T = 1e-3;
   double prev = 0.0;
-  bool saw_speed = false, saw_accel = false;
+  bool saw_accel = false;
   for (int k = 0; k < 3000; ++k) {
     const double f = (k < 2000) ? ((k / 100) % 2 ? -400.0 : 400.0) : 0.0;  // +-400 N square wave, then release
     const AdmittanceOutput o = Step(p, s, AdmittanceInput{f}, T);
-    ASSERT_LE(std::fabs(o.v_mps), 1.0 + 1e-15);
     ASSERT_LE(std::fabs(o.v_mps - prev), 20.0 * T + 1e-12);
-    saw_speed = saw_speed || o.speed_limited;
     saw_accel = saw_accel || o.accel_limited;
     prev = o.v_mps;
   }
-  EXPECT_TRUE(saw_speed);
   EXPECT_TRUE(saw_accel);
-  // No wind-up: held at the limit by a large force, then released, v decays from the limit at once.
+  // No wind-up: the state keeps the limited value, so released after a limited step, v decays from it at once.
   AdmittanceState w;
-  for (int k = 0; k < 5000; ++k) Step(p, w, AdmittanceInput{400.0}, T);
-  ASSERT_DOUBLE_EQ(w.v_mps, 1.0);
+  const AdmittanceOutput held = Step(p, w, AdmittanceInput{400.0}, T);  // 400 N / 8 kg = 50 m/s^2 > 20
+  ASSERT_TRUE(held.accel_limited);
+  ASSERT_DOUBLE_EQ(w.v_mps, 20.0 * T);
   const double v1 = Step(p, w, AdmittanceInput{0.0}, T).v_mps;
-  EXPECT_NEAR(v1, std::exp(-4.0 * T / 8.0) * 1.0, 1e-15);
+  EXPECT_NEAR(v1, std::exp(-4.0 * T / 8.0) * 20.0 * T, 1e-15);
 }
 
 TEST(Admittance, TransitionGainsOnlyInsideTheWindow) {

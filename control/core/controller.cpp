@@ -223,7 +223,7 @@ Discretisation ParseDiscretisation(const std::string& v, const char* key) {
                    "\" (expected zoh, backward_euler or forward_euler)");
 }
 
-AdmittanceParams MapAdmittance(const profile::Axis& a, double max_actuator_speed_mps, const char* key) {
+AdmittanceParams MapAdmittance(const profile::Axis& a, const char* key) {
   AdmittanceParams p;
   p.mass_kg = a.admittance.mass_kg;
   p.damping_Ns_per_m = a.admittance.damping_Ns_per_m;
@@ -231,7 +231,6 @@ AdmittanceParams MapAdmittance(const profile::Axis& a, double max_actuator_speed
   p.transition_damping_Ns_per_m = a.admittance.transition_damping_Ns_per_m;
   p.transition_window_s = a.admittance.transition_window_s;
   p.discretisation = ParseDiscretisation(a.admittance.discretisation, key);
-  p.max_speed_mps = std::min(a.limits.max_speed_mps, max_actuator_speed_mps);
   p.max_accel_mps2 = a.limits.max_accel_mps2;
   return p;
 }
@@ -242,6 +241,7 @@ AxisLimits MapLimits(const profile::Limits& l) {
   a.hard_max_m = l.max_m;
   a.soft_min_m = l.min_m + l.soft_margin_m;
   a.soft_max_m = l.max_m - l.soft_margin_m;
+  a.max_speed_mps = l.max_speed_mps;
   return a;
 }
 
@@ -266,8 +266,8 @@ ControllerParams ParamsFromProfile(const profile::RigProfile& prof) {
   if (p.walking.assist.enabled) p.walking.assist.window_s = prof.walking.push_off_assist_window_s;
 
   // Walking.
-  p.walking.admittance_x = MapAdmittance(prof.x, safety.max_actuator_speed_mps, "axes.x.admittance.discretisation");
-  p.walking.admittance_z = MapAdmittance(prof.z, safety.max_actuator_speed_mps, "axes.z.admittance.discretisation");
+  p.walking.admittance_x = MapAdmittance(prof.x, "axes.x.admittance.discretisation");
+  p.walking.admittance_z = MapAdmittance(prof.z, "axes.z.admittance.discretisation");
   const AxisLimits lx = MapLimits(prof.x.limits);
   const AxisLimits lz = MapLimits(prof.z.limits);
   p.walking.soft_limits = WorkspaceBox{lx.soft_min_m, lx.soft_max_m, lz.soft_min_m, lz.soft_max_m};

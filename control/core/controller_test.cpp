@@ -40,7 +40,8 @@ TEST(Controller, ParamsFromProfileMapsTheProfile) {
   prof.z.admittance.transition_mass_kg = 12.0;
   prof.z.admittance.transition_damping_Ns_per_m = 30.0;
   prof.z.admittance.transition_window_s = 0.08;
-  prof.x.limits.max_speed_mps = 1.5;  // above the safety limit: the admittance takes the lower one
+  prof.x.limits.max_speed_mps = 1.5;  // above the actuator limit: the supervisor takes the lower one
+  prof.z.limits.max_speed_mps = 0.6;  // below it: this axis's own cap
   prof.x.limits.soft_margin_m = 0.03;
   prof.z.limits.max_accel_mps2 = 15.0;
   prof.walking.speed_mode = "dynamic";
@@ -60,7 +61,8 @@ TEST(Controller, ParamsFromProfileMapsTheProfile) {
   EXPECT_EQ(p.walking.admittance_z.discretisation, Discretisation::kBackwardEuler);
   EXPECT_EQ(p.walking.admittance_z.transition_mass_kg, 12.0);
   EXPECT_EQ(p.walking.admittance_z.transition_window_s, 0.08);
-  EXPECT_EQ(p.walking.admittance_x.max_speed_mps, 1.0);
+  EXPECT_EQ(AxisSpeedLimit(p.supervisor, p.supervisor.axis[Foot::kLeft][Axis::kX]), 1.0);
+  EXPECT_EQ(AxisSpeedLimit(p.supervisor, p.supervisor.axis[Foot::kRight][Axis::kZ]), 0.6);
   EXPECT_EQ(p.walking.admittance_z.max_accel_mps2, 15.0);
   EXPECT_EQ(p.walking.command_accel_z_mps2, 15.0);
   EXPECT_DOUBLE_EQ(p.walking.soft_limits.x_min_m, -0.47);

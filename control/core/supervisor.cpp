@@ -113,7 +113,7 @@ FaultMask CheckFaults(const SupervisorParams& p, const SupervisorState& s, const
     if (!std::isfinite(a.x_m) || !std::isfinite(a.v_mps)) {
       m |= FaultBit(FaultCode::kMeasurementInvalid);
     } else {
-      if (std::fabs(a.v_mps) > p.max_actuator_speed_mps + p.overspeed_margin_mps) m |= FaultBit(FaultCode::kOverspeed);
+      if (std::fabs(a.v_mps) > AxisSpeedLimit(p, lim) + p.overspeed_margin_mps) m |= FaultBit(FaultCode::kOverspeed);
       if (a.x_m < lim.hard_min_m - p.hard_limit_tolerance_m || a.x_m > lim.hard_max_m + p.hard_limit_tolerance_m) {
         m |= FaultBit(FaultCode::kOutOfWorkspace);
       }
@@ -132,9 +132,14 @@ namespace {
 double BrakeSpeed(double a_mps2, double d_m) noexcept { return d_m > 0.0 ? std::sqrt(2.0 * a_mps2 * d_m) : 0.0; }
 }  // namespace
 
+double AxisSpeedLimit(const SupervisorParams& p, const AxisLimits& lim) noexcept {
+  return std::min(p.max_actuator_speed_mps, lim.max_speed_mps);
+}
+
 double LimitAxisCommand(const SupervisorParams& p, const AxisLimits& lim, double v_request_mps, double x_m) noexcept {
   if (!std::isfinite(v_request_mps) || !std::isfinite(x_m)) return 0.0;
-  double v = std::clamp(v_request_mps, -p.max_actuator_speed_mps, p.max_actuator_speed_mps);
+  const double v_max = AxisSpeedLimit(p, lim);
+  double v = std::clamp(v_request_mps, -v_max, v_max);
   v = std::min(v, BrakeSpeed(p.stop_decel_mps2, lim.soft_max_m - x_m));
   v = std::max(v, -BrakeSpeed(p.stop_decel_mps2, x_m - lim.soft_min_m));
   return v;

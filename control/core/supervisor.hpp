@@ -9,10 +9,10 @@
 // a warning is surfaced (SupervisorOutput::warning) and never stops it.
 //
 // Rules (each trips a fault unless said otherwise):
-//   |v_cmd| <= max_actuator_speed_mps                      (clamp, no fault)
+//   |v_cmd| <= V = min(max_actuator_speed_mps, the axis's max_speed_mps)  (clamp, no fault; the only speed clamp)
 //   walk speed <= max_walking_speed_mps                    (clamp, LimitWalkSpeed, no fault)
 //   soft limits: toward a limit at distance d, |v_cmd| <= sqrt(2 a_stop d)  (clamp, no fault)
-//   |v_measured| > max_actuator_speed_mps + overspeed_margin_mps  -> kOverspeed
+//   |v_measured| > V + overspeed_margin_mps                -> kOverspeed
 //   a limit switch                                         -> kLimitSwitch
 //   position beyond a hard limit by hard_limit_tolerance_m  -> kOutOfWorkspace
 //   E-stop button                                          -> kEstopPressed
@@ -115,7 +115,10 @@ SupervisorMode NextMode(SupervisorMode mode, SupervisorEvents events) noexcept;
 struct AxisLimits {
   double hard_min_m = -0.5, hard_max_m = 0.5;  // where the limit switches sit
   double soft_min_m = -0.48, soft_max_m = 0.48;
+  // This axis's own speed cap (profile axes.<x|z>.limits.max_speed_mps); max_actuator_speed_mps applies too.
+  double max_speed_mps = std::numeric_limits<double>::infinity();
 };
+
 
 struct SupervisorParams {
   double max_actuator_speed_mps = 1.0;
@@ -202,11 +205,14 @@ struct SupervisorOutput {
 // Causes present in this input (does not change the state except through the time it reads).
 FaultMask CheckFaults(const SupervisorParams& p, const SupervisorState& s, const SupervisorInput& in) noexcept;
 
+// V: the speed an axis may be commanded, min(max_actuator_speed_mps, the axis's max_speed_mps).
+double AxisSpeedLimit(const SupervisorParams& p, const AxisLimits& lim) noexcept;
+
 // clamp(v_walk, 0, max_walking_speed_mps).
 double LimitWalkSpeed(const SupervisorParams& p, double walk_speed_mps) noexcept;
 
 // The active-mode command law of one axis:
-//   v = clamp(v_req, -V_max, V_max)
+//   v = clamp(v_req, -V, V)                     (V = AxisSpeedLimit)
 //   v <= sqrt(2 a (soft_max - x))  (0 at / past the limit),  v >= -sqrt(2 a (x - soft_min))
 double LimitAxisCommand(const SupervisorParams& p, const AxisLimits& lim, double v_request_mps, double x_m) noexcept;
 

@@ -175,6 +175,24 @@ TEST(Supervisor, ActuatorAndWalkingSpeedsAreClamped) {
   EXPECT_DOUBLE_EQ(LimitWalkSpeed(b.p, kNaN), 0.0);
 }
 
+// An axis's own speed cap (profile axes.*.limits.max_speed_mps) below the actuator's: the supervisor, the only layer
+// that clamps speed, holds that axis to it, and a measured speed past it plus the margin is an overspeed.
+TEST(Supervisor, AnAxisOwnSpeedCapClampsItAndBoundsItsOverspeed) {
+  Bench b;
+  b.p.axis[kLeftZ].max_speed_mps = 0.6;
+  b.Activate();
+  b.Request(0.9);
+  b.Tick();
+  for (RigAxis i : kRigAxes) {
+    EXPECT_DOUBLE_EQ(b.out.v_cmd_mps[i], i == kLeftZ ? 0.6 : 0.9) << RigAxisName(i);
+    EXPECT_EQ(b.out.clamped[i], i == kLeftZ) << RigAxisName(i);
+  }
+  b.Tick([](SupervisorInput& in) { in.axis[kLeftZ].v_mps = 0.6 + 0.1 - 1e-9; });
+  EXPECT_EQ(b.out.fault, FaultCode::kNone);
+  b.Tick([](SupervisorInput& in) { in.axis[kLeftZ].v_mps = 0.6 + 0.1 + 1e-9; });
+  EXPECT_EQ(b.out.fault, FaultCode::kOverspeed);
+}
+
 TEST(Supervisor, SoftLimitsBrakeWithTheStopDeceleration) {
   const SupervisorParams p = Params();
   const AxisLimits& x = p.axis[kRightX];

@@ -157,7 +157,6 @@ TEST(Walking, SwingFollowsTheForceThroughTheAdmittance) {
 
 TEST(Walking, SwingBrakesBeforeTheSoftLimitsAndLandsOnTheGround) {
   Rig r;
-  r.p.admittance_x.max_speed_mps = 1.0;
   r.plat.tau_s = 0.0;
   double peak_x = -1.0;
   bool limited = false;
