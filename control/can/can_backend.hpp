@@ -1,4 +1,4 @@
-// The real rig's hardware backend: runtime::RigBackend (control/runtime/rig_io.hpp) over RigIo, the CAN
+// The real rig's hardware backend: runtime::RigBackend (control/runtime/rig_backend.hpp) over RigIo, the CAN
 // start-up sequencer and cyclic exchange, and a set of CanBus (SocketCAN on the rig, MemoryBus with simulated
 // devices in tests). The controller above it is the same one the simulated rig runs.
 // Rate: Read/Write once per control cycle (1 kHz): never block, allocate or throw. Start/Stop: slow path.
@@ -45,7 +45,7 @@
 #include "control/can/rig_io.hpp"
 #include "control/profile/rig_profile.hpp"
 #include "control/runtime/loop.hpp"
-#include "control/runtime/rig_io.hpp"
+#include "control/runtime/rig_backend.hpp"
 
 namespace forcebot::can {
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "control/runtime/rig_io.hpp"
+#include "control/runtime/rig_backend.hpp"
 
 namespace forcebot::runtime {
 

@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "control/core/controller.hpp"
-#include "control/runtime/rig_io.hpp"
+#include "control/runtime/rig_backend.hpp"
 #include "control/runtime/rig_log.hpp"
 
 namespace forcebot::runtime {

@@ -33,7 +33,7 @@
 #include "control/can/bus_layout.hpp"
 #include "control/can/can_backend.hpp"
 #include "control/profile/rig_profile.hpp"
-#include "control/runtime/rig_io.hpp"
+#include "control/runtime/rig_backend.hpp"
 #include "design/sim/sim_rig.hpp"
 
 namespace forcebot::can {

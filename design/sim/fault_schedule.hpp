@@ -56,7 +56,7 @@
 
 #include "control/core/controller.hpp"
 #include "control/profile/rig_profile.hpp"
-#include "control/runtime/rig_io.hpp"
+#include "control/runtime/rig_backend.hpp"
 #include "design/sim/user_motion.hpp"
 
 namespace forcebot::sim {

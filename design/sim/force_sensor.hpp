@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "control/runtime/rig_io.hpp"
+#include "control/runtime/rig_backend.hpp"
 
 namespace forcebot::sim {
 

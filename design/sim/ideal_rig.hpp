@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "control/profile/rig_profile.hpp"
-#include "control/runtime/rig_io.hpp"
+#include "control/runtime/rig_backend.hpp"
 #include "design/sim/force_sensor.hpp"
 #include "design/sim/sim_rig.hpp"
 #include "design/sim/user_motion.hpp"

@@ -1,4 +1,4 @@
-// The simulated rig: the runtime's hardware seam (control/runtime/rig_io.hpp) implemented by a plant
+// The simulated rig: the runtime's hardware seam (control/runtime/rig_backend.hpp) implemented by a plant
 // (Simbody gantry per foot + reflected drivetrain inertia + end stops), four servo drives (drive.hpp), two
 // force sensors on rubber layers (force_sensor.hpp) and a virtual user replaying a trial (virtual_user.hpp).
 // Rate: Read(t) integrates the physics from the previous Read's time to t with the commands in force (at the
@@ -43,7 +43,7 @@
 #include <vector>
 
 #include "control/profile/rig_profile.hpp"
-#include "control/runtime/rig_io.hpp"
+#include "control/runtime/rig_backend.hpp"
 #include "design/sim/drive.hpp"
 #include "design/sim/force_sensor.hpp"
 #include "design/sim/user_motion.hpp"
