@@ -167,6 +167,16 @@ void CanRigBackend::UpdateIoHealth() noexcept {
   }
 }
 
+namespace {
+// A drive in Fault / Fault reaction active reports a fault named by its last EMCY code (CiA 301 name), or by its
+// state until the EMCY arrives (cause 0: the supervisor takes the code's name when it comes).
+Health DriveHealth(const cia402::DriveStatus& d) noexcept {
+  if (d.state != cia402::DriveState::kFault && d.state != cia402::DriveState::kFaultReactionActive) return {};
+  if (d.last_emcy_code == 0) return {HealthLevel::kFault, 0, "drive_fault_state"};
+  return {HealthLevel::kFault, d.last_emcy_code, canopen::EmcyCodeName(d.last_emcy_code)};
+}
+}  // namespace
+
 void CanRigBackend::Read(double t_s, runtime::RigReadings& out) noexcept {
   now_s_ = clock_->AtLoopTime(t_s);
   for (CanBus* b : buses_) b->SetUnstampedTime(now_s_);
@@ -186,7 +196,7 @@ void CanRigBackend::Read(double t_s, runtime::RigReadings& out) noexcept {
       r.velocity_mps = m.direction * (m.velocity_every_cycle ? d.velocity_mps : d.velocity_from_position_mps);
       r.limit_min = m.direction > 0 ? d.limit_negative : d.limit_positive;
       r.limit_max = m.direction > 0 ? d.limit_positive : d.limit_negative;
-      r.drive_fault = d.state == cia402::DriveState::kFault || d.state == cia402::DriveState::kFaultReactionActive;
+      r.drive = DriveHealth(d);
       r.enabled = d.state == cia402::DriveState::kOperationEnabled;
     }
     const ati::AtiReading& s = fi.force;

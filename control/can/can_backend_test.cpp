@@ -191,6 +191,8 @@ CycleObserver Observe(World& w, Trace& tr, double decel_mps2, double dt_s) {
       tr.z_at_fault[0] = r.foot[0].z.position_m;
       tr.z_at_fault[1] = r.foot[1].z.position_m;
     }
+    // The latched cause as the stop goes on (a drive's EMCY code may name it a frame after its Fault state).
+    if (tr.fault_t_s >= 0 && out.fault != FaultCode::kNone) tr.cause_name = out.cause_name;
     if (m == SupervisorMode::kStopping && tr.stopping_t_s < 0) tr.stopping_t_s = t;
     if (m == SupervisorMode::kHeld && tr.held_t_s < 0) tr.held_t_s = t;
     for (int i = 0; i < 4; ++i) {
@@ -452,9 +454,14 @@ void RunFaultCase(const FaultCase& fc) {
 
 TEST(CanBackendFault, EmcyDuringRun) {
   RunFaultCase({"emcy", [](World& w) { w.d(Foot::kRight, AxisId::kX).InjectFault(0x8611, 0x21); },
-                {FaultCode::kDriveFault}, "right_x: emcy 0x8611 following_error", nullptr, "drive_fault"});
-  // (the statusword's Fault comes a frame before the EMCY: the supervisor judges the drive's Fault state first;
-  // the fault report names the EMCY)
+                {FaultCode::kDriveFault}, "right_x: emcy 0x8611 following_error", nullptr, "following_error"});
+  // (the statusword's Fault comes a frame before the EMCY: the supervisor judges the drive's Fault state first,
+  // and the EMCY code, a frame later, names the stop)
+}
+
+TEST(CanBackendFault, AnotherEmcyNamesItsOwnCause) {
+  RunFaultCase({"emcy motor blocked", [](World& w) { w.d(Foot::kLeft, AxisId::kZ).InjectFault(0x7121); },
+                {FaultCode::kDriveFault}, "left_z: emcy 0x7121 motor_blocked", nullptr, "motor_blocked"});
 }
 
 TEST(CanBackendFault, HeartbeatLost) {

@@ -170,14 +170,14 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
     ax.v_mps = r.vx_mps;
     ax.limit_min = r.limit_x_min;
     ax.limit_max = r.limit_x_max;
-    ax.drive_fault = r.drive_fault_x;
+    ax.drive = r.drive_health[Axis::kX];
     SupervisorAxisInput& az = sup.axis[k][Axis::kZ];
     az.v_request_mps = wo.vz_cmd_mps;
     az.x_m = r.z_m;
     az.v_mps = r.vz_mps;
     az.limit_min = r.limit_z_min;
     az.limit_max = r.limit_z_max;
-    az.drive_fault = r.drive_fault_z;
+    az.drive = r.drive_health[Axis::kZ];
     sup.sensor[k].force_x_N = r.force_x_N;
     sup.sensor[k].force_z_N = r.force_z_N;
     sup.sensor[k].t_s = r.sensor_t_s;

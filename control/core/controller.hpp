@@ -2,8 +2,8 @@
 // gait phase -> heel-strike bookkeeping (terrain step, slope) -> walking speed -> walking algorithm per foot ->
 // safety supervisor -> travel.
 // Inputs (ControllerInput): per foot the force measured on the platform (rig x/z, N; a standing user gives
-// force_z_N < 0) and its time stamp, the platform position (rig, m) and velocity (m/s), limit switches and drive
-// fault flags, the sensor's health; the E-stop heartbeat time and button; the backend's I/O health; activate /
+// force_z_N < 0) and its time stamp, the platform position (rig, m) and velocity (m/s), limit switches, the drives'
+// and the sensor's health; the E-stop heartbeat time and button; the backend's I/O health; activate /
 // reset / stop requests; an optional next-step height from VR; time t_s (s).
 // Outputs (ControllerOutput): per foot the velocity commands (m/s, after the supervisor), phase and events; the
 // walking speed (m/s, >= 0 forward), the user's travel (m, > 0 forward / up), the slope in use, the mode and the
@@ -43,7 +43,7 @@ struct FootMeasurement {
   double vx_mps = 0.0, vz_mps = 0.0;    // platform velocity, rig
   bool limit_x_min = false, limit_x_max = false;
   bool limit_z_min = false, limit_z_max = false;
-  bool drive_fault_x = false, drive_fault_z = false;
+  PerAxis<Health> drive_health;         // each drive's own report (a fault names its cause, e.g. its EMCY code)
   Health sensor_health;                 // the force sensor's own report on this reading
 };
 

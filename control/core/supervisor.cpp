@@ -109,7 +109,7 @@ FaultMask CheckFaults(const SupervisorParams& p, const SupervisorState& s, const
     const SupervisorAxisInput& a = in.axis[ax];
     const AxisLimits& lim = p.axis[ax];
     if (a.limit_min || a.limit_max) m |= FaultBit(FaultCode::kLimitSwitch);
-    if (a.drive_fault) m |= FaultBit(FaultCode::kDriveFault);
+    if (a.drive.level == HealthLevel::kFault) m |= FaultBit(FaultCode::kDriveFault);
     if (!std::isfinite(a.x_m) || !std::isfinite(a.v_mps)) {
       m |= FaultBit(FaultCode::kMeasurementInvalid);
     } else {
@@ -157,9 +157,21 @@ void ResetSupervisor(SupervisorState& s) noexcept { s = SupervisorState{}; }
 
 namespace {
 
-// The named cause of a device fault: the sensor's or the backend's own report; else the fault's name.
+// The first axis's drive fault report (ok if none).
+Health DriveFault(const SupervisorInput& in) noexcept {
+  for (RigAxis a : kRigAxes) {
+    if (in.axis[a].drive.level == HealthLevel::kFault) return in.axis[a].drive;
+  }
+  return Health{};
+}
+
+// The named cause of a device fault: the sensor's, the drive's or the backend's own report; else the fault's name.
 const char* CauseName(FaultCode first, const SupervisorInput& in) noexcept {
   if (first == FaultCode::kIoFault && in.io.level == HealthLevel::kFault) return in.io.cause_name;
+  if (first == FaultCode::kDriveFault) {
+    const Health d = DriveFault(in);
+    if (d.level == HealthLevel::kFault && d.cause_name[0] != '\0') return d.cause_name;
+  }
   if (first == FaultCode::kSensorFault) {
     for (const SupervisorSensorInput& sen : in.sensor) {
       if (sen.health.level == HealthLevel::kFault) return sen.health.cause_name;
@@ -173,6 +185,9 @@ Health FirstWarning(const SupervisorInput& in) noexcept {
   if (in.io.level == HealthLevel::kWarning) return in.io;
   for (const SupervisorSensorInput& sen : in.sensor) {
     if (sen.health.level == HealthLevel::kWarning) return sen.health;
+  }
+  for (RigAxis a : kRigAxes) {
+    if (in.axis[a].drive.level == HealthLevel::kWarning) return in.axis[a].drive;
   }
   return Health{};
 }
@@ -228,6 +243,12 @@ SupervisorOutput Step(const SupervisorParams& p, SupervisorState& s, const Super
     if (s.first_fault == FaultCode::kNone) {
       s.first_fault = FirstFault(present);
       s.cause_name = CauseName(s.first_fault, in);
+      s.cause_coded = s.first_fault == FaultCode::kDriveFault && DriveFault(in).cause != 0;
+    }
+    // A drive's Fault state often comes a frame before its EMCY: the code, once it comes, names the stop.
+    if (s.first_fault == FaultCode::kDriveFault && !s.cause_coded && DriveFault(in).cause != 0) {
+      s.cause_name = DriveFault(in).cause_name;
+      s.cause_coded = true;
     }
     s.latched_mask |= present;
   }

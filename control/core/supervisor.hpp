@@ -1,6 +1,6 @@
 // Safety supervisor: the last word on every command, run at the control rate (1 kHz default).
 // Inputs: the requested velocity of the four axes (rig, m/s; indexed by RigAxis, control/common/rig_axes.hpp), their
-// measured position (m) and velocity (m/s), limit switches and drive fault flags; both force sensors' readings
+// measured position (m) and velocity (m/s), limit switches and the drives' health; both force sensors' readings
 // (N) and time stamps (s); the E-stop heartbeat time and button; activate / reset requests; time t_s.
 // Outputs: the velocity command of each axis (m/s), the mode, the fault code (the first fault since the last
 // reset, 0 = none), the stop cause (a request, named by who asked, or a fault), the device's named cause of a
@@ -20,7 +20,8 @@
 //   force reading older than sensor_timeout_s               -> kSensorStale
 //   force reading NaN / inf                                -> kSensorInvalid
 //   |force| > sensor_max_force_N                           -> kSensorOutOfRange
-//   drive fault flag                                       -> kDriveFault
+//   a drive reports a fault (its Fault state, an EMCY)     -> kDriveFault  (the drive's cause named; a cause code
+//                                                             that comes after the fault state names it then)
 //   more than command_timeout_s between two steps          -> kCommandTimeout
 //   position / velocity NaN                                -> kMeasurementInvalid
 //   a requested command NaN / inf                          -> kCommandInvalid
@@ -146,7 +147,7 @@ struct SupervisorAxisInput {
   double v_mps = 0.0;          // measured velocity
   bool limit_min = false;      // limit switch at hard_min_m
   bool limit_max = false;
-  bool drive_fault = false;
+  Health drive;                // the servo drive's own report (its Fault state, EMCY), typed by the backend
 };
 
 struct SupervisorSensorInput {
@@ -178,6 +179,7 @@ struct SupervisorState {
   FaultMask latched_mask = 0;
   StopCause stop_cause = StopCause::kNone;  // why the current stop began (cleared by a reset)
   const char* cause_name = "";              // the device's named cause when first_fault is a device fault
+  bool cause_coded = false;                 // ... and it came with the device's cause code (not 0)
   PerRigAxis<double> v_cmd_mps{};  // the last command out (the stop ramp starts from it)
   double t_prev_s = 0.0;
   bool has_prev = false;
@@ -192,7 +194,7 @@ struct SupervisorOutput {
   SupervisorMode mode = SupervisorMode::kInactive;
   FaultCode fault = FaultCode::kNone;  // the first latched fault (the reason of a fault stop)
   StopCause stop_cause = StopCause::kNone;  // why the rig is stopping / held (kNone while it is not)
-  const char* cause_name = "";         // the device's named cause of a device fault (kIoFault, kSensorFault)
+  const char* cause_name = "";         // the device's named cause of a device fault (I/O, sensor, drive)
   Health warning;                      // the first device warning present this step (never stops the rig)
   FaultMask present_mask = 0;          // causes present this step
   FaultMask latched_mask = 0;          // every cause since the last reset

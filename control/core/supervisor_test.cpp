@@ -249,7 +249,8 @@ TEST(Supervisor, EveryRuleTrips) {
   for (RigAxis i : kRigAxes) {
     ExpectTrip("limit min", FaultCode::kLimitSwitch, [i](SupervisorInput& in) { in.axis[i].limit_min = true; });
     ExpectTrip("limit max", FaultCode::kLimitSwitch, [i](SupervisorInput& in) { in.axis[i].limit_max = true; });
-    ExpectTrip("drive", FaultCode::kDriveFault, [i](SupervisorInput& in) { in.axis[i].drive_fault = true; });
+    ExpectTrip("drive", FaultCode::kDriveFault,
+               [i](SupervisorInput& in) { in.axis[i].drive = {HealthLevel::kFault, 0x8611, "following_error"}; });
     ExpectTrip("overspeed", FaultCode::kOverspeed, [i](SupervisorInput& in) { in.axis[i].v_mps = -1.11; });
     ExpectTrip("position", FaultCode::kOutOfWorkspace,
                [i](SupervisorInput& in) { in.axis[i].x_m = (i.axis == Axis::kZ ? 0.5 : 0.5) + 0.0051; });
@@ -409,7 +410,7 @@ TEST(Supervisor, StoppingWaitsForTheAxesToSettleOrForTheSettleTimeout) {
   b.Request(0.2);
   for (int k = 0; k < 20; ++k) b.Tick();
   auto coasting = [](SupervisorInput& in) {
-    in.axis[kRightX].drive_fault = true;
+    in.axis[kRightX].drive = {HealthLevel::kFault, 0, ""};
     in.axis[kRightX].v_mps = 0.05;
   };
   b.Tick(coasting);
@@ -490,6 +491,35 @@ TEST(SupervisorHealth, ADeviceFaultNamesTheDevicesCause) {
   // Latched: the named cause stays after the device recovers.
   for (int k = 0; k < 10; ++k) b.Tick();
   EXPECT_STREQ(b.out.cause_name, "ati_eeprom_failure");
+}
+
+// A drive's fault names its cause (the CAN backend: the EMCY code's name) in the stop; a warning never stops.
+TEST(SupervisorHealth, ADriveFaultStopsTheRigWithTheDrivesNamedCause) {
+  Bench b;
+  b.Activate();
+  for (int k = 0; k < 50; ++k) b.Tick([](SupervisorInput& in) { in.axis[kLeftZ].drive = {HealthLevel::kWarning, 1, "w"}; });
+  EXPECT_EQ(b.out.mode, SupervisorMode::kActive);
+  EXPECT_STREQ(b.out.warning.cause_name, "w");
+  b.Tick([](SupervisorInput& in) { in.axis[kLeftZ].drive = {HealthLevel::kFault, 0x7121, "motor_blocked"}; });
+  EXPECT_EQ(b.out.fault, FaultCode::kDriveFault);
+  EXPECT_EQ(b.out.stop_cause, StopCause::kFault);
+  EXPECT_EQ(b.out.mode, SupervisorMode::kStopping);
+  EXPECT_STREQ(b.out.cause_name, "motor_blocked");
+  for (int k = 0; k < 10; ++k) b.Tick();
+  EXPECT_STREQ(b.out.cause_name, "motor_blocked") << "latched";
+}
+
+// The drive's Fault state seen a frame before its EMCY: the stop is first named by the state, then by the code.
+TEST(SupervisorHealth, ADriveCauseCodeThatComesAfterItsFaultStateNamesTheStop) {
+  Bench b;
+  b.Activate();
+  for (int k = 0; k < 50; ++k) b.Tick();
+  b.Tick([](SupervisorInput& in) { in.axis[kRightX].drive = {HealthLevel::kFault, 0, "drive_fault_state"}; });
+  EXPECT_STREQ(b.out.cause_name, "drive_fault_state");
+  b.Tick([](SupervisorInput& in) { in.axis[kRightX].drive = {HealthLevel::kFault, 0x8611, "following_error"}; });
+  EXPECT_STREQ(b.out.cause_name, "following_error");
+  b.Tick([](SupervisorInput& in) { in.axis[kLeftX].drive = {HealthLevel::kFault, 0x7121, "motor_blocked"}; });
+  EXPECT_STREQ(b.out.cause_name, "following_error") << "the first named cause stays";
 }
 
 // Found by the random fault schedules (design/sim/fault_schedule.hpp): an encoder that reports a position beyond
@@ -610,7 +640,7 @@ TEST(SupervisorJog, RefusedInAnyOtherFaultStateOrMode) {
   }
   {  // another cause present now
     JogBench b;
-    b.in.axis[kLeftX].drive_fault = true;
+    b.in.axis[kLeftX].drive = {HealthLevel::kFault, 0, ""};
     b.Step(kRightX, -0.01);
     EXPECT_TRUE(b.out.jog_refused);
     EXPECT_EQ(b.out.mode, SupervisorMode::kHeld);

@@ -19,7 +19,7 @@ struct AxisReading {
   double velocity_mps = 0;      // measured (encoder) velocity
   bool limit_min = false;       // limit switch at the low end of travel pressed
   bool limit_max = false;       // limit switch at the high end pressed
-  bool drive_fault = false;     // the servo drive reports a fault
+  Health drive;                 // the servo drive's own report: a fault (its Fault state, EMCY) names its cause
   bool enabled = false;         // the drive is in "operation enabled"
 };
 

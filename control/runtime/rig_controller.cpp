@@ -22,8 +22,8 @@ void ToControllerInput(const RigReadings& r, control::ControllerInput& in) noexc
     m.limit_x_max = fr.x.limit_max;
     m.limit_z_min = fr.z.limit_min;
     m.limit_z_max = fr.z.limit_max;
-    m.drive_fault_x = fr.x.drive_fault;
-    m.drive_fault_z = fr.z.drive_fault;
+    m.drive_health[Axis::kX] = fr.x.drive;
+    m.drive_health[Axis::kZ] = fr.z.drive;
   }
   in.estop_heartbeat_t_s = r.estop_heartbeat_s;
   in.estop_pressed = r.estop_pressed;

@@ -33,9 +33,13 @@
 
 #include <cstdint>
 
+#include "control/common/health.hpp"
 #include "control/profile/rig_profile.hpp"
 
 namespace forcebot::sim {
+
+// What a simulated drive with an injected fault reports (no EMCY code: the simulation has none).
+inline constexpr Health kSimDriveFault{HealthLevel::kFault, 0, "sim_drive_fault"};
 
 struct DriveOptions {
   double fast_pole_ratio = 4.0;       // n above

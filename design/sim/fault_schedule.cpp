@@ -292,7 +292,7 @@ bool PropertyChecker::Holds(const InjectedFault& f, double t, double t_prev, con
       return std::isfinite(force.fx_N) && std::isfinite(force.fz_N) &&
              (std::fabs(force.fx_N) > s.sensor_max_force_N || std::fabs(force.fz_N) > s.sensor_max_force_N);
     case FaultKind::kSensorStatus: return force.health.level == HealthLevel::kFault;
-    case FaultKind::kDriveFault: return Axis(in, f.target).drive_fault;
+    case FaultKind::kDriveFault: return Axis(in, f.target).drive.level == HealthLevel::kFault;
     case FaultKind::kIoFault:
     case FaultKind::kBusOff: return in.io.level == HealthLevel::kFault;
     case FaultKind::kOutOfWorkspaceReading: {

@@ -118,7 +118,7 @@ TEST(FaultSchedule, CheckerCatchesLateDetectionAndAStepInTheStopRamp) {
   out.mode = SupervisorMode::kActive;
   double t = 0;
   for (int k = 0; k < 6; ++k, t += 0.001) c.Observe(t, t, t - 0.001, r, r, out, cmd, false);
-  r.foot[0].z.drive_fault = true;  // onset: the next cycle must already show the stop ...
+  r.foot[0].z.drive = sim::kSimDriveFault;  // onset: the next cycle must already show the stop ...
   r.foot[0].z.enabled = false;
   for (int k = 0; k < 3; ++k, t += 0.001) c.Observe(t, t, t - 0.001, r, r, out, cmd, false);
   out.mode = SupervisorMode::kStopping;  // ... which comes one cycle too late, and with a step
@@ -166,7 +166,7 @@ TEST(IdealRig, FollowsCommandsAndAFaultedZFalls) {
     rig.Write((k - 1) * 0.001, c);
     rig.Read(k * 0.001, r);
   }
-  EXPECT_TRUE(r.foot[1].z.drive_fault);
+  EXPECT_EQ(r.foot[1].z.drive.level, HealthLevel::kFault);
   EXPECT_FALSE(r.foot[1].z.enabled);
   EXPECT_LT(r.foot[1].z.position_m, z0 - 0.01) << "a limp Z axis falls";
 }

@@ -190,7 +190,7 @@ void IdealRig::Read(double t_s, runtime::RigReadings& out) noexcept {
       ar.velocity_mps = foot_[fi].v[a];
       ar.limit_min = ar.position_m <= lim_min_[a] + options_.limit_switch_travel_m || limit_override_[axis][0];
       ar.limit_max = ar.position_m >= lim_max_[a] - options_.limit_switch_travel_m || limit_override_[axis][1];
-      ar.drive_fault = drive_fault_[axis];
+      ar.drive = drive_fault_[axis] ? kSimDriveFault : Health{};
       ar.enabled = ActiveCommand(axis).enable && !drive_fault_[axis];
     }
   }

@@ -492,7 +492,7 @@ void SimRig::Read(double t_s, runtime::RigReadings& out) noexcept {
       ar.velocity_mps = f.drive[a].velocity_mps;
       ar.limit_min = q <= limit_min_[a] + options_.limit_switch_travel_m || limit_override_[axis][0] != 0;
       ar.limit_max = q >= limit_max_[a] - options_.limit_switch_travel_m || limit_override_[axis][1] != 0;
-      ar.drive_fault = f.drive[a].fault;
+      ar.drive = f.drive[a].fault ? kSimDriveFault : Health{};
       ar.enabled = f.drive[a].enabled;
     }
   }

@@ -397,14 +397,15 @@ TEST(SimRigFaults, DriveFaultDropsTorque) {
   const double z0 = rig.truth().foot[1].z_m;
   rig.InjectDriveFault(3, true);  // left Z
   for (int i = 0; i < 50; ++i) loop.Cycle();
-  EXPECT_TRUE(loop.r.foot[1].z.drive_fault);
+  EXPECT_EQ(loop.r.foot[1].z.drive.level, HealthLevel::kFault);
+  EXPECT_STREQ(loop.r.foot[1].z.drive.cause_name, "sim_drive_fault");
   EXPECT_FALSE(loop.r.foot[1].z.enabled);
   EXPECT_EQ(rig.truth().foot[1].torque_z_Nm, 0.0);
   EXPECT_LT(rig.truth().foot[1].z_m, z0 - 0.01);  // no torque: the loaded platform sinks
-  EXPECT_FALSE(loop.r.foot[0].z.drive_fault);
+  EXPECT_EQ(loop.r.foot[0].z.drive.level, HealthLevel::kOk);
   rig.InjectDriveFault(3, false);
   loop.Cycle();
-  EXPECT_FALSE(loop.r.foot[1].z.drive_fault);
+  EXPECT_EQ(loop.r.foot[1].z.drive.level, HealthLevel::kOk);
   EXPECT_TRUE(loop.r.foot[1].z.enabled);
 }
 
