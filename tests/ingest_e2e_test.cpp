@@ -4,14 +4,17 @@
 // The reference is the same trial along lab X, written through the same writer.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "control/common/input_error.hpp"
 #include "design/mocap/mot.hpp"
 #include "design/mocap/trc.hpp"
+#include "design/size_run/population.hpp"
 #include "design/size_run/size_job.hpp"
 
 namespace fs = std::filesystem;
@@ -172,13 +175,12 @@ TEST(Ingest, DiagonalWalkGivesTheSameFigures) {
   ExpectSameSizing(along_x, diag, 0.01);
 }
 
-// Walk along +X, turn around on the spot, walk back along -X: two straight steady stretches, the turn
-// left out and listed, the longer stretch analysed in its own walking frame.
-TEST(Ingest, TurningTrialIsSplitIntoStraightSegments) {
-  const std::string dir = TempDir("turn");
+// The Rajagopal trial, then the same trial turned by 180 deg about where the pelvis ends (S2 marker): walk along
+// +X, turn around on the spot, walk back along -X. Writes DIR/turn.trc and DIR/turn.mot; returns the first
+// half's last marker time.
+double WriteTurnTrial(const std::string& dir) {
   mocap::TrcData a = mocap::ReadTrc(kRoot + "/" + kRajagopal.trc);
   mocap::MotData g = mocap::ReadMot(kRoot + "/" + kRajagopal.grf);
-  // Splice: the trial, then the trial again turned by 180 deg about where the pelvis ends (S2 marker).
   const std::size_t n = a.frames(), rows = g.rows();
   const double dt = a.t_s[1] - a.t_s[0], dtg = g.time()[1] - g.time()[0];
   const mocap::TrcMarker& s2 = a.Marker("S2");
@@ -203,6 +205,14 @@ TEST(Ingest, TurningTrialIsSplitIntoStraightSegments) {
   TurnTrial(spliced, gs, back, n, rows);
   WriteTrc(spliced, dir + "/turn.trc");
   WriteMot(gs, dir + "/turn.mot");
+  return a.t_s[n - 1];
+}
+
+// Walk along +X, turn around on the spot, walk back along -X: two straight steady stretches, the turn
+// left out and listed, the longer stretch analysed in its own walking frame.
+TEST(Ingest, TurningTrialIsSplitIntoStraightSegments) {
+  const std::string dir = TempDir("turn");
+  const double splice_s = WriteTurnTrial(dir);
   const sizing::SizeResult r =
       sizing::RunSizing(Options(dir + "/turn.trc", dir + "/turn.mot", kRajagopal.mass_kg, dir + "/out"));
   const mocap::Trial& t = r.trial;
@@ -217,7 +227,7 @@ TEST(Ingest, TurningTrialIsSplitIntoStraightSegments) {
     } else {
       left_out = true;
       // The turn happens at the splice: what is left out surrounds it.
-      EXPECT_LT(s.begin_s, a.t_s[n - 1] + 0.6);
+      EXPECT_LT(s.begin_s, splice_s + 0.6);
     }
   }
   EXPECT_EQ(straight, 2);
@@ -226,6 +236,44 @@ TEST(Ingest, TurningTrialIsSplitIntoStraightSegments) {
   EXPECT_GE(t.duration_s, 1.5);  // most of one walk: at least a whole gait cycle (1.14 s)
   EXPECT_NEAR(t.walking_speed_mps, 1.258, 0.04);
   EXPECT_FALSE(r.x.sweep.empty() || r.z.sweep.empty());
+}
+
+// Each straight steady segment sized as its own case (`size --segments all`), and the envelope over all of them:
+// the walk back is the walk out turned around, so the two segments' demands agree to a few per cent, and the
+// envelope's worst case is the larger of the two. A segment that does not exist is an error naming the count.
+TEST(Ingest, EverySegmentSizedAndTheEnvelopeOverAll) {
+  const std::string dir = TempDir("segments");
+  WriteTurnTrial(dir);
+  sizing::SizeOptions base = Options(dir + "/turn.trc", dir + "/turn.mot", kRajagopal.mass_kg, dir + "/out");
+  const sizing::PopulationPlan plan = sizing::PlanSegments(base);
+  ASSERT_EQ(plan.cases.size(), 2u);
+  EXPECT_EQ(plan.cases[0].name, "turn_90kg_seg0");
+  EXPECT_EQ(plan.cases[1].options.trial.segment, 1);
+  const std::vector<std::string> dirs = sizing::RunPopulation(plan, 2);
+  const sizing::Envelope env = sizing::AggregateSizings(dirs, 95, sizing::LoadCatalogDir(kRoot + "/data/catalog"));
+  ASSERT_EQ(env.cases.size(), 2u);
+  for (const sizing::AxisEnvelope* a : {&env.x, &env.z}) {
+    const sizing::EnvelopeFigure& peak = a->figures.front();  // peak torque at the gearbox output
+    ASSERT_EQ(peak.values.size(), 2u);
+    EXPECT_NEAR(peak.values[0], peak.values[1], 0.05 * peak.values[0]) << a->axis;
+    EXPECT_DOUBLE_EQ(peak.worst, std::max(peak.values[0], peak.values[1])) << a->axis;
+  }
+  // The segments are the two walks, in time order, in their own walking frames.
+  mocap::TrialOptions o = base.trial;
+  o.segment = 0;
+  const mocap::Trial out = mocap::LoadTrial(o);
+  o.segment = 1;
+  const mocap::Trial back = mocap::LoadTrial(o);
+  EXPECT_LT(out.t0_s + out.duration_s, back.t0_s);
+  EXPECT_NEAR(std::fabs(std::remainder(out.heading_deg - back.heading_deg, 360.0)), 180.0, 5.0);
+  o.segment = 2;
+  try {
+    mocap::LoadTrial(o);
+    FAIL();
+  } catch (const forcebot::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("segment 2 asked for, but the trial has 2 straight steady segment(s)"),
+              std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -356,15 +356,18 @@ void FindWalkingSegment(Ingest& in) {
     all.speed_mps = Median(speed);
     tr.stretches = {all};
     tr.used_stretch = 0;
+    if (in.o.segment > 0)
+      throw InputError(in.o.markers_path + ": segment " + std::to_string(in.o.segment) +
+                       " asked for, but a treadmill trial is one segment (0)");
     tr.heading_source = "foot axes (the body stays in place: treadmill)";
   } else {
     tr.stretches = WalkStretches(in.trc.t_s, bx, bz, p);
-    for (std::size_t i = 0; i < tr.stretches.size(); ++i) {
-      const WalkStretch& s = tr.stretches[i];
-      if (s.kind == "straight steady walking" &&
-          (tr.used_stretch < 0 || s.end_s - s.begin_s > tr.stretches[static_cast<std::size_t>(tr.used_stretch)].end_s -
-                                                             tr.stretches[static_cast<std::size_t>(tr.used_stretch)].begin_s))
-        tr.used_stretch = static_cast<int>(i);
+    const std::vector<int> straight = StraightSegments(tr);
+    for (int i : straight) {
+      const auto length = [&](int k) {
+        return tr.stretches[static_cast<std::size_t>(k)].end_s - tr.stretches[static_cast<std::size_t>(k)].begin_s;
+      };
+      if (tr.used_stretch < 0 || length(i) > length(tr.used_stretch)) tr.used_stretch = i;
     }
     std::string all;
     for (const WalkStretch& s : tr.stretches) all += (all.empty() ? "" : "; ") + StretchText(s);
@@ -373,6 +376,10 @@ void FindWalkingSegment(Ingest& in) {
                        F(p.min_segment_s, 2) + " s with heading within " + F(p.heading_tol_deg, 0) +
                        " deg and speed within " + F(100 * p.speed_tol, 0) + " %, at least " +
                        F(p.min_speed_mps, 2) + " m/s): " + all);
+    if (in.o.segment >= static_cast<int>(straight.size()))
+      throw InputError(in.o.markers_path + ": segment " + std::to_string(in.o.segment) + " asked for, but the trial has " +
+                       std::to_string(straight.size()) + " straight steady segment(s), numbered from 0: " + all);
+    if (in.o.segment >= 0) tr.used_stretch = straight[static_cast<std::size_t>(in.o.segment)];
     heading = tr.stretches[static_cast<std::size_t>(tr.used_stretch)].heading_deg * kPi / 180.0;
     tr.heading_source = "pelvis path";
     if (tr.stretches.size() > 1) tr.notes.push_back("walking stretches: " + all);
@@ -987,6 +994,13 @@ Trial LoadTrial(const TrialOptions& o) {
   EstimateMassFromGrf(in);
   ChooseMass(in);
   return std::move(in.tr);
+}
+
+std::vector<int> StraightSegments(const Trial& trial) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < trial.stretches.size(); ++i)
+    if (trial.stretches[i].kind == "straight steady walking") out.push_back(static_cast<int>(i));
+  return out;
 }
 
 }  // namespace forcebot::mocap

@@ -77,6 +77,8 @@ struct TrialOptions {
   // For labs' own data (other marker names, gaps, turns) and for implausible input:
   double max_gap_s = 0.1;                // gaps in used markers up to this are filled by a cubic spline
   WalkPathParams walk;                   // walking direction and straight steady segments
+  int segment = -1;                      // the straight steady segment analysed: 0, 1, ... in time order
+                                         // (StraightSegments below); -1: the longest
   bool force = false;                    // run despite a failed plausibility check (the outputs say so)
 };
 
@@ -132,10 +134,14 @@ struct Trial {
   std::vector<std::string> forced;                 // failed checks that --force overrode, in words
 };
 
+// The indices into trial.stretches of its straight steady walking segments, in time order (what
+// TrialOptions::segment counts).
+std::vector<int> StraightSegments(const Trial& trial);
+
 constexpr double kGravity_mps2 = 9.81;  // as SOURCE.md's body-weight figures use
 
-// Reads, checks, fills short gaps, finds the walking direction and the longest straight steady
-// segment, turns the lab frame to it, filters and resamples a trial. Throws forcebot::InputError
+// Reads, checks, fills short gaps, finds the walking direction and the longest (or options.segment's)
+// straight steady segment, turns the lab frame to it, filters and resamples a trial. Throws forcebot::InputError
 // naming file/line/column (bad or implausible input; exit 2).
 Trial LoadTrial(const TrialOptions& options);
 

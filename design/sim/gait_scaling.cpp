@@ -109,19 +109,74 @@ GaitScaling PlanGaitScaling(const UserMotion& m, double target_mps, double gravi
   return g;
 }
 
-UserMotion ScaleGait(const UserMotion& m, const GaitScaling& g) {
-  ValidateUserMotion(m);
-  const double a = g.time_rate, b = g.length_scale;
-  if (!(std::isfinite(a) && a > 0 && std::isfinite(b) && b > 0)) Fail("the plan's time rate and length scale must be > 0");
-  const std::vector<double>& t = m.foot[0].t_s;
-  const std::size_t n_in = t.size();
-  const double dt = t[1] - t[0], t0 = t[0];
-  const double span = static_cast<double>(n_in - 1);  // in input samples
-  const std::size_t n = static_cast<std::size_t>(std::floor(span / a + 1e-9)) + 1;
+namespace {
+
+// Where output sample j of a reshaping with time rate a reads the input (n_in samples): between input samples i
+// and i + 1 at fraction fr; near is the nearer of the two (for flags).
+struct InputAt {
+  std::size_t i = 0, near = 0;
+  double fr = 0;
+};
+InputAt InputSample(double a, std::size_t n_in, std::size_t j) {
+  const double span = static_cast<double>(n_in - 1);
+  const double pos = std::min(span, a * static_cast<double>(j));  // input samples
+  InputAt at;
+  at.i = std::min(static_cast<std::size_t>(pos), n_in - 2);
+  at.fr = pos - static_cast<double>(at.i);
+  at.near = at.fr < 0.5 ? at.i : at.i + 1;
+  return at;
+}
+
+void CheckPlan(const GaitScaling& g) {
+  if (!(std::isfinite(g.time_rate) && g.time_rate > 0 && std::isfinite(g.length_scale) && g.length_scale > 0))
+    Fail("the plan's time rate and length scale must be > 0");
+}
+
+}  // namespace
+
+std::size_t ScaledSampleCount(std::size_t n_in, const GaitScaling& g) {
+  CheckPlan(g);
+  if (n_in < 2) Fail("a point track needs >= 2 samples to scale, has " + std::to_string(n_in));
+  return static_cast<std::size_t>(std::floor(static_cast<double>(n_in - 1) / g.time_rate + 1e-9)) + 1;
+}
+
+double ScalingCentre(const UserMotion& m) {
   double x_c = 0;
   for (int f = 0; f < 2; ++f)
     for (double x : m.foot[f].x_m) x_c += x;
-  x_c /= 2.0 * static_cast<double>(n_in);
+  return x_c / (2.0 * static_cast<double>(m.foot[0].size()));
+}
+
+PointKinematics ReshapePoint(const PointKinematics& in, const GaitScaling& g, double x_c) {
+  const std::size_t n_in = in.x_m.size();
+  for (const auto* v : {&in.z_m, &in.vx_mps, &in.vz_mps, &in.ax_mps2, &in.az_mps2})
+    if (v->size() != n_in) Fail("a point track's channels differ in length (" + std::to_string(v->size()) + " vs " +
+                                std::to_string(n_in) + " samples)");
+  const std::size_t n = ScaledSampleCount(n_in, g);
+  const double a = g.time_rate, b = g.length_scale;
+  PointKinematics o;
+  for (auto* v : {&o.x_m, &o.z_m, &o.vx_mps, &o.vz_mps, &o.ax_mps2, &o.az_mps2}) v->resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const InputAt at = InputSample(a, n_in, j);
+    const auto lerp = [&](const std::vector<double>& v) { return v[at.i] + at.fr * (v[at.i + 1] - v[at.i]); };
+    o.x_m[j] = x_c + b * (lerp(in.x_m) - x_c);
+    o.vx_mps[j] = a * b * lerp(in.vx_mps);
+    o.ax_mps2[j] = a * a * b * lerp(in.ax_mps2);
+    o.z_m[j] = lerp(in.z_m);
+    o.vz_mps[j] = a * lerp(in.vz_mps);
+    o.az_mps2[j] = a * a * lerp(in.az_mps2);
+  }
+  return o;
+}
+
+UserMotion ScaleGait(const UserMotion& m, const GaitScaling& g) {
+  ValidateUserMotion(m);
+  CheckPlan(g);
+  const std::vector<double>& t = m.foot[0].t_s;
+  const std::size_t n_in = t.size();
+  const double dt = t[1] - t[0], t0 = t[0];
+  const std::size_t n = ScaledSampleCount(n_in, g);
+  const double x_c = ScalingCentre(m);
 
   UserMotion out;
   out.subject_mass_kg = m.subject_mass_kg;
@@ -132,27 +187,24 @@ UserMotion ScaleGait(const UserMotion& m, const GaitScaling& g) {
     std::vector<double> grf_z(n_in);
     for (std::size_t i = 0; i < n_in; ++i) grf_z[i] = ScaledGrfZ(m, f, i, g.body_weight_N, g.force_z_dynamic_scale);
     FootMotion& o = out.foot[f];
-    for (auto* v : {&o.t_s, &o.x_m, &o.z_m, &o.vx_mps, &o.vz_mps, &o.ax_mps2, &o.az_mps2, &o.grf_x_N, &o.grf_z_N})
-      v->resize(n);
+    PointKinematics k = ReshapePoint({in.x_m, in.z_m, in.vx_mps, in.vz_mps, in.ax_mps2, in.az_mps2}, g, x_c);
+    o.x_m = std::move(k.x_m);
+    o.z_m = std::move(k.z_m);
+    o.vx_mps = std::move(k.vx_mps);
+    o.vz_mps = std::move(k.vz_mps);
+    o.ax_mps2 = std::move(k.ax_mps2);
+    o.az_mps2 = std::move(k.az_mps2);
+    for (auto* v : {&o.t_s, &o.grf_x_N, &o.grf_z_N}) v->resize(n);
     o.grf_valid.resize(n);
     o.stance.resize(n);
     for (std::size_t j = 0; j < n; ++j) {
-      const double pos = std::min(span, a * static_cast<double>(j));  // input samples
-      const std::size_t i = std::min(static_cast<std::size_t>(pos), n_in - 2);
-      const double fr = pos - static_cast<double>(i);
-      const auto lerp = [&](const std::vector<double>& v) { return v[i] + fr * (v[i + 1] - v[i]); };
-      const std::size_t near = fr < 0.5 ? i : i + 1;
+      const InputAt at = InputSample(g.time_rate, n_in, j);
+      const auto lerp = [&](const std::vector<double>& v) { return v[at.i] + at.fr * (v[at.i + 1] - v[at.i]); };
       o.t_s[j] = t0 + static_cast<double>(j) * dt;
-      o.x_m[j] = x_c + b * (lerp(in.x_m) - x_c);
-      o.vx_mps[j] = a * b * lerp(in.vx_mps);
-      o.ax_mps2[j] = a * a * b * lerp(in.ax_mps2);
-      o.z_m[j] = lerp(in.z_m);
-      o.vz_mps[j] = a * lerp(in.vz_mps);
-      o.az_mps2[j] = a * a * lerp(in.az_mps2);
       o.grf_x_N[j] = g.force_x_scale * lerp(in.grf_x_N);
       o.grf_z_N[j] = lerp(grf_z);
-      o.grf_valid[j] = in.grf_valid[near];
-      o.stance[j] = in.stance[near];
+      o.grf_valid[j] = in.grf_valid[at.near];
+      o.stance[j] = in.stance[at.near];
     }
   }
   return out;

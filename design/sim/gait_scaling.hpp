@@ -34,7 +34,9 @@
 // off the plates, overground trials) grf_z is kept, and the placement's weight share covers the foot off the plate.
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include "design/sim/user_motion.hpp"
 
@@ -74,6 +76,20 @@ struct GaitScaling {
 // whole stance and swing; a trial speed of 0; a target outside [kGaitScaleMinSpeedMps,
 // kGaitScaleMaxSpeedFraction x the trial's speed]).
 GaitScaling PlanGaitScaling(const UserMotion& motion, double target_speed_mps, double gravity_mps2 = 9.81);
+
+// One point's kinematics on the trial's uniform time base (treadmill frame, rig axes): a foot's reference point,
+// or another point of the same trial (its heel and toe markers).
+struct PointKinematics {
+  std::vector<double> x_m, z_m, vx_mps, vz_mps, ax_mps2, az_mps2;
+};
+// Samples after reshaping n_in input samples (the trial's spacing kept: a faster walker has fewer).
+std::size_t ScaledSampleCount(std::size_t n_in, const GaitScaling& plan);
+// x_c: the trial's mean foot x (both feet), about which lengths are scaled.
+double ScalingCentre(const UserMotion& motion);
+// A point reshaped as planned (above: x about x_c by b, times by a), on the trial's sample spacing from its first
+// sample. ScaleGait applies it to each foot; other points of the same trial use the same x_c so they stay where
+// they were relative to the feet. Throws forcebot::InputError for channels of unequal length or < 2 samples.
+PointKinematics ReshapePoint(const PointKinematics& in, const GaitScaling& plan, double x_c);
 
 // The trial reshaped as planned (above), on the trial's sample spacing from its first sample; walking speed =
 // the target's; source names the reshaping.

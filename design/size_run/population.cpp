@@ -38,8 +38,37 @@ std::string Where(const std::string& path, const YAML::Node& n) {
   return path + ":" + std::to_string(n.Mark().line + 1) + ": ";
 }
 
-// population: {design_masses_kg: [..], percentile: p}; both optional.
-void ReadPopulationKeys(const std::string& path, std::vector<double>& masses, double& percentile) {
+std::string SpeedName(double mps) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%gmps", mps);
+  return b;
+}
+
+// A list of numbers under population.<key> (non-empty).
+std::vector<double> ReadNumbers(const std::string& path, const YAML::Node& list, const std::string& key,
+                                const std::string& unit) {
+  if (!list.IsSequence() || list.size() == 0)
+    throw InputError(Where(path, list) + "'" + key + "' must be a non-empty list of numbers in " + unit);
+  std::vector<double> out;
+  for (const YAML::Node& v : list) {
+    try {
+      out.push_back(v.as<double>());
+    } catch (const YAML::Exception&) {
+      throw InputError(Where(path, v) + key + ": '" + v.Scalar() + "' is not a number of " + unit);
+    }
+  }
+  return out;
+}
+
+struct PopulationKeys {
+  std::vector<double> masses_kg, speeds_mps;
+  std::string segments;
+  double percentile = 95;
+};
+
+// population: {design_masses_kg: [..], walking_speeds_mps: [..], segments: all|longest, percentile: p}; all optional.
+PopulationKeys ReadPopulationKeys(const std::string& path) {
+  PopulationKeys keys;
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -47,68 +76,130 @@ void ReadPopulationKeys(const std::string& path, std::vector<double>& masses, do
     throw InputError(path + ": " + e.msg);
   }
   const YAML::Node p = root["population"];
-  if (!p) return;
-  if (!p.IsMap()) throw InputError(Where(path, p) + "'population' must be a map (design_masses_kg, percentile)");
+  if (!p) return keys;
+  const char* known = "(design_masses_kg, walking_speeds_mps, segments, percentile)";
+  if (!p.IsMap()) throw InputError(Where(path, p) + "'population' must be a map " + known);
   for (const auto& kv : p) {
     const std::string key = kv.first.as<std::string>();
-    if (key != "design_masses_kg" && key != "percentile")
-      throw InputError(Where(path, kv.first) + "unknown key 'population." + key + "' (design_masses_kg, percentile)");
+    if (key != "design_masses_kg" && key != "walking_speeds_mps" && key != "segments" && key != "percentile")
+      throw InputError(Where(path, kv.first) + "unknown key 'population." + key + "' " + known);
   }
-  if (const YAML::Node m = p["design_masses_kg"]) {
-    if (!m.IsSequence() || m.size() == 0)
-      throw InputError(Where(path, m) + "'design_masses_kg' must be a non-empty list of masses in kg");
-    for (const YAML::Node& v : m) {
-      double kg = 0;
-      try {
-        kg = v.as<double>();
-      } catch (const YAML::Exception&) {
-        throw InputError(Where(path, v) + "design_masses_kg: '" + v.Scalar() + "' is not a number of kg");
-      }
-      masses.push_back(kg);
-    }
+  if (const YAML::Node m = p["design_masses_kg"]) keys.masses_kg = ReadNumbers(path, m, "design_masses_kg", "kg");
+  if (const YAML::Node v = p["walking_speeds_mps"]) keys.speeds_mps = ReadNumbers(path, v, "walking_speeds_mps", "m/s");
+  if (const YAML::Node g = p["segments"]) {
+    keys.segments = g.IsScalar() ? g.Scalar() : "";
+    if (keys.segments != "all" && keys.segments != "longest")
+      throw InputError(Where(path, g) + "segments: '" + keys.segments + "' must be all or longest");
   }
   if (const YAML::Node q = p["percentile"]) {
     try {
-      percentile = q.as<double>();
+      keys.percentile = q.as<double>();
     } catch (const YAML::Exception&) {
       throw InputError(Where(path, q) + "percentile: '" + q.Scalar() + "' is not a number (0-100)");
     }
   }
+  return keys;
+}
+
+void CheckMasses(const std::string& where, const std::vector<double>& masses_kg) {
+  for (double kg : masses_kg)
+    if (!(kg >= kMinMass_kg && kg <= kMaxMass_kg))
+      throw InputError(where + ": design user mass " + FormatNumber(kg) + " kg is outside " +
+                       FormatNumber(kMinMass_kg) + "-" + FormatNumber(kMaxMass_kg) + " kg");
+}
+
+// The range PlanGaitScaling accepts is checked per trial when the case runs; here only what no trial could take.
+void CheckSpeeds(const std::string& where, const std::vector<double>& speeds_mps) {
+  for (double v : speeds_mps)
+    if (!(std::isfinite(v) && v > 0 && v <= 5))
+      throw InputError(where + ": walking speed " + FormatNumber(v) + " m/s is outside (0, 5] m/s");
+}
+
+// One trial's cases at one design mass: at each walking speed (none: as recorded), on each straight steady
+// segment (segment_count of them) or the longest (segment_count 0).
+void AddCases(PopulationPlan& plan, const PopulationCase& proto, std::size_t segment_count) {
+  const std::vector<double> speeds = plan.walking_speeds_mps.empty() ? std::vector<double>{0.0} : plan.walking_speeds_mps;
+  for (double v : speeds) {
+    for (int k = segment_count == 0 ? -1 : 0; k < static_cast<int>(segment_count); ++k) {
+      PopulationCase c = proto;
+      if (v > 0) c.name += "_" + SpeedName(v);
+      if (k >= 0) c.name += "_seg" + std::to_string(k);
+      c.walking_speed_mps = v;
+      c.segment = k;
+      c.options.walking_speed_mps = v;
+      c.options.trial.segment = k;
+      c.options.out_dir = (fs::path(proto.options.out_dir) / "cases" / c.name).string();
+      plan.cases.push_back(std::move(c));
+    }
+  }
+}
+
+std::size_t StraightSegmentCount(const mocap::TrialOptions& trial) {
+  mocap::TrialOptions o = trial;
+  o.segment = -1;
+  return mocap::StraightSegments(mocap::LoadTrial(o)).size();
 }
 
 }  // namespace
 
 PopulationPlan PlanPopulation(const std::string& manifest_path, const SizeOptions& base,
-                              const std::vector<double>& masses, double percentile) {
+                              const PopulationOverrides& overrides) {
   PopulationPlan plan;
   plan.manifest_path = manifest_path;
   const std::vector<mocap::ManifestEntry> entries = mocap::ReadManifest(manifest_path);
-  double manifest_p = 95;
-  ReadPopulationKeys(manifest_path, plan.design_masses_kg, manifest_p);
-  if (!masses.empty()) plan.design_masses_kg = masses;
+  const PopulationKeys keys = ReadPopulationKeys(manifest_path);
+  plan.design_masses_kg = !overrides.masses_kg.empty() ? overrides.masses_kg : keys.masses_kg;
   if (plan.design_masses_kg.empty()) plan.design_masses_kg = {base.load.design_mass_kg};
-  plan.percentile = percentile >= 0 ? percentile : manifest_p;
+  plan.walking_speeds_mps = !overrides.speeds_mps.empty() ? overrides.speeds_mps : keys.speeds_mps;
+  const std::string segments = !overrides.segments.empty() ? overrides.segments : keys.segments;
+  if (!segments.empty() && segments != "all" && segments != "longest")
+    throw InputError("--segments " + segments + ": must be all or longest");
+  plan.all_segments = segments == "all";
+  plan.percentile = overrides.percentile >= 0 ? overrides.percentile : keys.percentile;
   if (!(plan.percentile > 0 && plan.percentile <= 100))
     throw InputError(manifest_path + ": percentile " + FormatNumber(plan.percentile) + " must be within (0, 100]");
-  for (double kg : plan.design_masses_kg)
-    if (!(kg >= kMinMass_kg && kg <= kMaxMass_kg))
-      throw InputError(manifest_path + ": design user mass " + FormatNumber(kg) + " kg is outside " +
-                       FormatNumber(kMinMass_kg) + "-" + FormatNumber(kMaxMass_kg) + " kg");
+  CheckMasses(manifest_path, plan.design_masses_kg);
+  CheckSpeeds(manifest_path, plan.walking_speeds_mps);
   for (const mocap::ManifestEntry& e : entries) {
+    PopulationCase proto;
+    proto.trial = e.name;
+    proto.options = base;
+    proto.options.trial.markers_path = e.markers_path;
+    proto.options.trial.grf_path = e.grf_path;
+    proto.options.trial.manifest_path = manifest_path;
+    const std::size_t segment_count = plan.all_segments ? StraightSegmentCount(proto.options.trial) : 0;
     for (double kg : plan.design_masses_kg) {
-      PopulationCase c;
+      PopulationCase c = proto;
       c.name = e.name + "_" + MassName(kg);
-      c.trial = e.name;
       c.design_mass_kg = kg;
-      c.options = base;
-      c.options.trial.markers_path = e.markers_path;
-      c.options.trial.grf_path = e.grf_path;
-      c.options.trial.manifest_path = manifest_path;
       c.options.load.design_mass_kg = kg;
-      c.options.out_dir = (fs::path(base.out_dir) / "cases" / c.name).string();
-      plan.cases.push_back(std::move(c));
+      AddCases(plan, c, segment_count);
     }
   }
+  return plan;
+}
+
+PopulationPlan PlanPopulation(const std::string& manifest_path, const SizeOptions& base,
+                              const std::vector<double>& masses, double percentile) {
+  PopulationOverrides o;
+  o.masses_kg = masses;
+  o.percentile = percentile;
+  return PlanPopulation(manifest_path, base, o);
+}
+
+PopulationPlan PlanSegments(const SizeOptions& base) {
+  PopulationPlan plan;
+  plan.design_masses_kg = {base.load.design_mass_kg};
+  if (base.walking_speed_mps > 0) plan.walking_speeds_mps = {base.walking_speed_mps};
+  plan.all_segments = true;
+  CheckMasses("--design-mass", plan.design_masses_kg);
+  CheckSpeeds("--walking-speed", plan.walking_speeds_mps);
+  PopulationCase proto;
+  proto.trial = fs::path(base.trial.markers_path).stem().string();
+  proto.name = proto.trial + "_" + MassName(base.load.design_mass_kg);
+  proto.design_mass_kg = base.load.design_mass_kg;
+  proto.options = base;
+  AddCases(plan, proto, StraightSegmentCount(base.trial));
   return plan;
 }
 

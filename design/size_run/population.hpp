@@ -22,24 +22,43 @@
 namespace forcebot::sizing {
 
 struct PopulationCase {
-  std::string name;                     // "<trial>_<mass>kg", also its folder under cases/
-  std::string trial;                    // manifest entry name
+  std::string name;                     // "<trial>_<mass>kg[_<speed>mps][_seg<k>]", also its folder under cases/
+  std::string trial;                    // manifest entry name (or the trial file's stem)
   double design_mass_kg = 0;
+  double walking_speed_mps = 0;         // the speed the trial is reshaped to (0: as recorded)
+  int segment = -1;                     // the straight steady segment sized (-1: the longest)
   SizeOptions options;
 };
 
 struct PopulationPlan {
-  std::string manifest_path;
+  std::string manifest_path;            // "" for the segments of one trial
   std::vector<double> design_masses_kg;
+  std::vector<double> walking_speeds_mps;  // empty: each trial at its own speed
+  bool all_segments = false;            // every straight steady segment of each trial, else the longest
   double percentile = 95;
   std::vector<PopulationCase> cases;
 };
 
+// What the command line may set over the manifest's population: map (empty / negative: the manifest's).
+struct PopulationOverrides {
+  std::vector<double> masses_kg;
+  std::vector<double> speeds_mps;
+  std::string segments;                 // "all", "longest" or "" (the manifest's, else longest)
+  double percentile = -1;               // < 0: the manifest's, else 95
+};
+
 // base: the options every case starts from (profile, catalog, load model, margins, out_dir = the
-// population's folder). masses: overrides the manifest's when not empty. percentile < 0: the
-// manifest's, else 95. Throws InputError naming the manifest, line and key.
+// population's folder). Every trial x design mass x walking speed (population.walking_speeds_mps; none: the
+// trial's own) x segment (population.segments: all / longest; all loads each trial once to count them).
+// Throws InputError naming the manifest, line and key.
+PopulationPlan PlanPopulation(const std::string& manifest_path, const SizeOptions& base,
+                              const PopulationOverrides& overrides);
+// The same with only masses and percentile set (as before segments and speeds).
 PopulationPlan PlanPopulation(const std::string& manifest_path, const SizeOptions& base,
                               const std::vector<double>& masses, double percentile);
+// The straight steady segments of base's one trial, each a case (at base's design mass and walking speed):
+// `size --segments all` sizes each and over all. Throws InputError (the trial's).
+PopulationPlan PlanSegments(const SizeOptions& base);
 
 // Sizes every case (outputs in each case's out_dir, no report pages), `jobs` cases at a time. A case
 // whose input is bad stops the run with its error, naming the case. after_case (if set) runs on the worker

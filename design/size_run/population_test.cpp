@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "control/common/input_error.hpp"
 
@@ -110,6 +111,52 @@ TEST(Population, ShippedManifestPlansEveryTrialAtEveryMass) {
   EXPECT_DOUBLE_EQ(plan.cases[2].options.load.design_mass_kg, 120);
   EXPECT_EQ(plan.cases[0].options.out_dir, "/tmp/pop/cases/subject01_walk1_60kg");
   EXPECT_EQ(PlanPopulation(kRoot + "/data/mocap/trials.yaml", base, {75}, 50).cases.size(), 3u);
+}
+
+// population.walking_speeds_mps multiplies the cases; each case names its speed and carries it to the sizing run.
+TEST(Population, WalkingSpeedsFromTheManifestOrTheCommandLine) {
+  const std::string root = Dir("speeds");
+  const std::string trials = kRoot + "/data/mocap/trials.yaml";
+  std::ifstream in(trials);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  // The shipped manifest with its paths made absolute and a speeds list added under population:.
+  const std::string dir = kRoot + "/data/mocap/";
+  for (const char* key : {"\n    markers: ", "\n    grf: "})
+    for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1))
+      text.insert(at + std::string(key).size(), dir);
+  text.replace(text.find("  percentile: 95"), 16, "  percentile: 95\n  walking_speeds_mps: [0.6, 1.0]");
+  std::ofstream(root + "/m.yaml") << text;
+  SizeOptions base;
+  base.out_dir = "/tmp/pop";
+  const PopulationPlan plan = PlanPopulation(root + "/m.yaml", base, {}, -1);
+  EXPECT_EQ(plan.walking_speeds_mps, (std::vector<double>{0.6, 1.0}));
+  ASSERT_EQ(plan.cases.size(), 18u);
+  EXPECT_EQ(plan.cases[1].name, "subject01_walk1_60kg_1mps");
+  EXPECT_DOUBLE_EQ(plan.cases[1].options.walking_speed_mps, 1.0);
+  EXPECT_EQ(plan.cases[1].options.out_dir, "/tmp/pop/cases/subject01_walk1_60kg_1mps");
+  PopulationOverrides o;
+  o.speeds_mps = {0.8};
+  o.masses_kg = {90};
+  const PopulationPlan one = PlanPopulation(root + "/m.yaml", base, o);
+  ASSERT_EQ(one.cases.size(), 3u);
+  EXPECT_DOUBLE_EQ(one.cases[2].options.walking_speed_mps, 0.8);
+
+  std::ofstream(root + "/bad.yaml") << "population:\n  walking_speeds_mps: [0.6, -1]\ntrials: []\n";
+  try {
+    PlanPopulation(root + "/bad.yaml", base, {}, -1);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("bad.yaml: walking speed -1.00 m/s is outside (0, 5] m/s"));
+  }
+  std::ofstream(root + "/seg.yaml") << "population:\n  segments: some\ntrials: []\n";
+  try {
+    PlanPopulation(root + "/seg.yaml", base, {}, -1);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("seg.yaml:2: segments: 'some' must be all or longest"));
+  }
 }
 
 }  // namespace

@@ -186,6 +186,7 @@ SizeResult RunSizing(const SizeOptions& options) {
   if (!(options.load.ramp_s >= 0) || !std::isfinite(options.load.ramp_s))
     throw InputError("--ramp-s: must be a non-negative number of seconds");
   r.trial = mocap::LoadTrial(options.trial);
+  if (options.walking_speed_mps > 0) r.trial = ScaleTrialToSpeed(r.trial, options.walking_speed_mps, r.speed_scaling);
   r.summary = mocap::Summarize(r.trial);
 
   r.right = PlaceFoot("right", r.trial.right, r.rig.workspace);
@@ -316,10 +317,25 @@ nlohmann::json IngestJson(const mocap::Trial& t) {
                              {"heading_deg", w.heading_deg}, {"speed_mps", w.speed_mps},
                              {"used", static_cast<int>(i) == t.used_stretch}});
   }
+  const std::vector<int> straight = mocap::StraightSegments(t);
+  const auto used = std::find(straight.begin(), straight.end(), t.used_stretch);
+  j["straight_segments"] = straight.size();
+  j["segment_analysed"] = used == straight.end() ? -1 : static_cast<int>(used - straight.begin());
   j["analysed_s"] = {t.t0_s, t.t0_s + t.duration_s};
   j["record_s"] = {t.record_begin_s, t.record_end_s};
   j["forced"] = t.forced;
   return j;
+}
+
+// The walking speed the trial was reshaped to for sizing (applied false: as recorded).
+nlohmann::json SpeedScalingJson(const SpeedScaling& s) {
+  if (!s.applied) return {{"applied", false}};
+  return {{"applied", true},
+          {"source_speed_mps", s.source_speed_mps}, {"target_speed_mps", s.target_speed_mps},
+          {"source_stride_m", s.source_stride_m},   {"target_stride_m", s.target_stride_m},
+          {"source_cycle_s", s.source_cycle_s},     {"target_cycle_s", s.target_cycle_s},
+          {"time_rate", s.time_rate},               {"length_scale", s.length_scale},
+          {"law", "design/sim/gait_scaling.hpp (walk ratio, Sekiya & Nagasaki 1998; Hof 1996)"}};
 }
 
 nlohmann::json Assumptions(const SizeResult& r) {
@@ -435,6 +451,7 @@ nlohmann::json SizingJson(const SizeResult& r) {
                 {"markers", {{"right_heel", r.trial.right_heel}, {"right_toe", r.trial.right_toe},
                              {"left_heel", r.trial.left_heel}, {"left_toe", r.trial.left_toe}}},
                 {"ingest", IngestJson(r.trial)},
+                {"speed_scaling", SpeedScalingJson(r.speed_scaling)},
                 {"notes", r.trial.notes}};
   const auto& s = r.summary;
   j["motion"] = {{"step_length_heel_m", s.max_step_length_heel_m},

@@ -18,6 +18,7 @@
 #include "design/mocap/summary.hpp"
 #include "design/mocap/trial.hpp"
 #include "design/size_run/load_model.hpp"
+#include "design/size_run/speed_scaling.hpp"
 #include "design/sizing/catalog.hpp"
 #include "design/sizing/sizing.hpp"
 
@@ -30,6 +31,7 @@ struct SizeOptions {
   LoadOptions load;
   Margins margins;
   std::string out_dir = "out/sizing";
+  double walking_speed_mps = 0;         // > 0: the trial reshaped to this speed (speed_scaling.hpp); 0: as recorded
 };
 
 // One foot's replay, sample by sample, in rig coordinates (the CSV's columns before the drivetrain).
@@ -77,6 +79,7 @@ struct SizeResult {
   FootReplay right, left;
   AxisResult x, z;
   bool passes = false;                  // both axes have a passing candidate and the workspace fits
+  SpeedScaling speed_scaling;           // what --walking-speed did to the trial (applied false: nothing)
   std::vector<UnverifiedDependency> unverified;  // what the selection rests on that no source confirms
   std::vector<std::string> notes;
 };

@@ -37,12 +37,16 @@ struct SizeFlags {
   std::vector<std::string> aggregate;
   int jobs = 1;
   double percentile = -1;  // < 0: the manifest's, else 95
+  double walking_speed_mps = 0;  // > 0: the trial(s) reshaped to this speed
+  std::string segments;          // all / longest ("": the manifest's, else longest)
 };
 
 // --manifest (size every case, then aggregate) or --aggregate (folders sized elsewhere): the envelope,
 // population.json / population.md and the page into --out.
+// --segments all with one trial: each straight steady segment a case, then the envelope over them.
 int RunPopulationSize(const SizeFlags& f, sizing::SizeOptions o) {
-  if (!f.trial.options.markers_path.empty() || !f.trial.options.grf_path.empty())
+  const bool segments_of_one = f.manifest.empty() && f.aggregate.empty();
+  if (!segments_of_one && (!f.trial.options.markers_path.empty() || !f.trial.options.grf_path.empty()))
     throw InputError("--manifest / --aggregate size many trials: --trial and --grf do not apply (name them in the manifest)");
   if (!f.manifest.empty() && !f.aggregate.empty()) throw InputError("give --manifest or --aggregate, not both");
   // One transaction for the whole population: the lock on --out, the cases and the envelope written into the
@@ -51,15 +55,24 @@ int RunPopulationSize(const SizeFlags& f, sizing::SizeOptions o) {
   o.out_dir = out.Path();
   std::vector<std::string> dirs = f.aggregate;
   double p = f.percentile < 0 ? 95 : f.percentile;
-  if (!f.manifest.empty()) {
-    const sizing::PopulationPlan plan = sizing::PlanPopulation(f.manifest, o, {}, f.percentile);
-    p = plan.percentile;
-    std::cout << "forcebot size: " << plan.cases.size() << " cases (" << f.manifest << "), " << f.jobs
-              << " at a time\n" << std::flush;
+  if (!f.manifest.empty() || segments_of_one) {
+    sizing::PopulationOverrides overrides;
+    overrides.percentile = f.percentile;
+    overrides.segments = f.segments;
+    if (f.walking_speed_mps > 0) overrides.speeds_mps = {f.walking_speed_mps};
+    const sizing::PopulationPlan plan =
+        segments_of_one ? sizing::PlanSegments(o) : sizing::PlanPopulation(f.manifest, o, overrides);
+    if (segments_of_one && f.percentile >= 0) p = f.percentile;
+    if (!segments_of_one) p = plan.percentile;
+    std::cout << "forcebot size: " << plan.cases.size() << " cases ("
+              << (segments_of_one ? "the straight steady segments of " + o.trial.markers_path : f.manifest)
+              << (plan.all_segments && !segments_of_one ? ", every straight steady segment" : "")
+              << (plan.walking_speeds_mps.empty() ? "" : ", trials reshaped to the listed walking speeds") << "), "
+              << f.jobs << " at a time\n" << std::flush;
     dirs = sizing::RunPopulation(plan, f.jobs, [](const sizing::SizeResult& r) {
       report_jobs::WriteSizingMarkdown(r, r.options.out_dir);  // each case's sizing.md beside its sizing.json
     });
-    out.AddInput(f.manifest);
+    if (!f.manifest.empty()) out.AddInput(f.manifest);
     for (const sizing::PopulationCase& c : plan.cases)
       for (const auto& in : {c.options.trial.markers_path, c.options.trial.grf_path}) out.AddInput(in);
   }
@@ -107,6 +120,7 @@ int RunSize(const SizeFlags& f) {
   o.load.design_mass_kg = f.design_mass_kg;
   o.load.ramp_s = f.ramp_s;
   o.out_dir = f.out;
+  o.walking_speed_mps = f.walking_speed_mps;
   if (!f.margins_file.empty()) {
     std::ifstream in(f.margins_file);
     if (!in) throw InputError("--margins " + f.margins_file + ": cannot read");
@@ -114,7 +128,7 @@ int RunSize(const SizeFlags& f) {
     text << in.rdbuf();
     o.margins = sizing::MarginsFromYaml(text.str(), f.margins_file);
   }
-  if (!f.manifest.empty() || !f.aggregate.empty()) return RunPopulationSize(f, o);
+  if (!f.manifest.empty() || !f.aggregate.empty() || f.segments == "all") return RunPopulationSize(f, o);
   output::OutputDir out(f.out);  // lock, work folder; Commit below puts it in place
   o.out_dir = out.Path();
   reports::Progress progress("forcebot size", 1 + (f.no_report ? 0 : report_jobs::kSizingReportSteps));
@@ -157,6 +171,11 @@ int RunSize(const SizeFlags& f) {
               << " s, walking direction " << sizing::FormatNumber(t.heading_deg) << " deg (" << t.heading_source
               << "), " << t.filled_gaps.size() << " gap(s) filled\n";
   for (const std::string& why : t.forced) std::cout << "  WARNING (--force): " << why << "\n";
+  if (r.speed_scaling.applied) std::cout << "  walking speed reshaped: " << r.speed_scaling.summary << "\n";
+  const std::vector<int> straight = mocap::StraightSegments(t);
+  if (straight.size() > 1)
+    std::cout << "  sized on one of " << straight.size() << " straight steady segments (--segments all sizes each "
+              << "and their envelope; --segment K one)\n";
   line(r.x);
   line(r.z);
   std::cout << "  workspace: x " << sizing::FormatNumber(r.x.workspace.demand) << " of "
@@ -203,6 +222,17 @@ void RegisterSize(CLI::App& app, Registry& registry) {
   cmd->add_option("--percentile", flags->percentile,
                   "the envelope's percentile over the cases (0-100]; default: the manifest's, else 95")
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--walking-speed", flags->walking_speed_mps,
+                  "reshape the trial (with --manifest: every trial) to this walking speed [m/s], with the stride and "
+                  "cadence of the subject's walk ratio (design/size_run/speed_scaling.hpp); default: as recorded")
+      ->check(CLI::Range(0.1, 5.0));
+  cmd->add_option("--segments", flags->segments,
+                  "all: size every straight steady walking segment of the trial (or of each manifest trial) as a case "
+                  "and their envelope; longest (default, or the manifest's population.segments): the longest")
+      ->check(CLI::IsMember({"all", "longest"}));
+  cmd->add_option("--segment", flags->trial.options.segment,
+                  "size this straight steady segment (0, 1, ... in time order) instead of the longest")
+      ->check(CLI::Range(0, 1000));
   registry.Add("size", [flags] { return RunSize(*flags); });
   registry.SetDefault([flags] { return RunSize(*flags); });
 }
