@@ -291,6 +291,9 @@ void VisitProfile(V& v, RigProfile& p) {
     v.Num("leg_damping_max_Ns_per_m", u.leg_damping_max_Ns_per_m, Positive(), Need::kOptional);
     v.Num("leg_mass_kg", u.leg_mass_kg, Positive(), Need::kOptional);
   });
+  v.Section("vr", Need::kOptional, "the VR link (forcebot-vr/1)", [&] {
+    v.Str("token_file", p.vr.token_file, Need::kOptional, kAnyString, false);
+  });
   v.Bus("bus", p.bus_yaml);
 }
 
@@ -840,7 +843,14 @@ LoadResult LoadProfile(const std::string& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return LoadProfileFromString(text.str(), path);
+  LoadResult r = LoadProfileFromString(text.str(), path);
+  // A relative token file is beside the profile, wherever the command runs.
+  std::string& token_file = r.profile.vr.token_file;
+  if (!token_file.empty() && token_file.front() != '/') {
+    const std::string::size_type slash = path.rfind('/');
+    if (slash != std::string::npos) token_file = path.substr(0, slash + 1) + token_file;
+  }
+  return r;
 }
 
 RigProfile LoadProfileOrThrow(const std::string& path) {

@@ -397,6 +397,7 @@ RigProfile Bumped() {
   s.estop_missed_periods += 1;
   n.latency_cycles += 1;
   p.bus_yaml = "interface: can1";
+  p.vr.token_file = "/etc/forcebot/vr.token";
   for (SourceNote& src : p.sources) {
     src.source += " (b)";
     src.verified = !src.verified;
@@ -472,6 +473,20 @@ TEST(RoundTrip, WriteProfileToFileAndBack) {
   const LoadResult r = LoadProfile(path);
   ASSERT_TRUE(r.ok()) << Dump(r);
   ExpectSameProfile(p, r.profile);
+  std::remove(path.c_str());
+}
+
+// A relative vr.token_file is beside the profile (wherever the command runs); an absolute one stays as written.
+TEST(RoundTrip, TokenFileIsResolvedBesideTheProfile) {
+  RigProfile p = Shipped();
+  p.vr.token_file = "vr.token";
+  const std::string path = testing::TempDir() + "/profile_io_test_token.yaml";
+  WriteProfile(p, path);
+  const std::string dir = path.substr(0, path.rfind('/') + 1);
+  EXPECT_EQ(LoadProfileOrThrow(path).vr.token_file, dir + "vr.token");
+  p.vr.token_file = "/etc/forcebot/vr.token";
+  WriteProfile(p, path);
+  EXPECT_EQ(LoadProfileOrThrow(path).vr.token_file, "/etc/forcebot/vr.token");
   std::remove(path.c_str());
 }
 

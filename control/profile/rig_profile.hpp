@@ -148,6 +148,13 @@ struct Control {
   double period_s = 0.001;
 };
 
+// The VR link (forcebot-vr/1, control/vr).
+struct VrLinkSettings {
+  // A file holding the token that a link on an address other than 127.0.0.1 needs (control/vr/token.hpp: owner-only
+  // mode, first line). Relative to the profile's folder; "": none (FORCEBOT_VR_TOKEN may still give one, and wins).
+  std::string token_file;
+};
+
 struct RigProfile {
   std::string name = "forcebot";
   std::string generated_by;             // "forcebot size 0.1.0 2026-12-13 ..." or "hand-written"
@@ -159,6 +166,7 @@ struct RigProfile {
   Safety safety;
   SensorModel sensor;
   VirtualUser user;
+  VrLinkSettings vr;
   std::vector<SourceNote> sources;
   // The bus layout (`bus:` section) is read by control/can from the same file. The profile loader does not
   // interpret it; it keeps the section verbatim (re-emitted YAML, comments dropped) so that writing a

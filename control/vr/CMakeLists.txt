@@ -1,7 +1,7 @@
 # control/vr: the VR link (forcebot-vr/1): protocol, the loop side (lock-free buffers, a runtime::CycleHook), the
 # WebSocket server thread (Boost.Beast, header-only from Debian's libboost-dev) and the rig's URDF.
 find_package(Boost 1.74 REQUIRED)
-add_library(forcebot_vr link.cpp protocol.cpp urdf.cpp server.cpp)
+add_library(forcebot_vr link.cpp protocol.cpp urdf.cpp server.cpp token.cpp)
 forcebot_target(forcebot_vr)
 target_link_libraries(forcebot_vr PUBLIC forcebot_runtime forcebot_profile Boost::boost Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)
@@ -14,6 +14,7 @@ forcebot_test(vr_protocol_test SOURCES protocol_test.cpp urdf_test.cpp LIBS forc
 forcebot_test(vr_link_test SOURCES link_test.cpp LIBS forcebot_vr nlohmann_json::nlohmann_json)
 target_compile_options(vr_link_test PRIVATE -Wno-mismatched-new-delete)
 forcebot_test(vr_server_test SOURCES server_test.cpp LIBS forcebot_vr nlohmann_json::nlohmann_json)
+forcebot_test(vr_token_test SOURCES token_test.cpp LIBS forcebot_vr)
 # The flood client for the flood figure (tools/vr-client/test/flood.sh); not a test.
 add_executable(vr_flood vr_flood.cpp)
 forcebot_target(vr_flood)

@@ -419,7 +419,7 @@ void VrServer::Start() {
   const auto addr = net::ip::make_address(s.opt.host, ec);
   if (ec) throw InputError(where + ": '" + s.opt.host + "' is not a numeric IP address");
   if (s.opt.host != "127.0.0.1" && s.opt.token.empty())
-    throw InputError(where + ": any address other than 127.0.0.1 needs a token: set FORCEBOT_VR_TOKEN");
+    throw InputError(where + ": any address other than 127.0.0.1 needs a token: set FORCEBOT_VR_TOKEN, or the rig profile's vr.token_file");
   if (!(s.opt.rate_hz >= 1 && s.opt.rate_hz <= 1000)) throw InputError(where + ": the state rate must be 1..1000 Hz");
   const tcp::endpoint ep(addr, s.opt.port);
   s.acceptor.open(ep.protocol(), ec);

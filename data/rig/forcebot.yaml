@@ -296,6 +296,12 @@ user:
   leg_mass_kg_source: "assumption: foot plus part of the shank coupled to the platform in swing (foot ~1.4 % of body mass)"
   leg_mass_kg_verified: false
 
+vr:
+  # The token a VR link on an address other than 127.0.0.1 needs (control/vr/token.hpp): a file beside this profile
+  # (or an absolute path), owner-only (chmod 600), the token on its first line. "": none; FORCEBOT_VR_TOKEN wins.
+  # A setting: the shipped rig serves the VR link on loopback only, which needs no token.
+  token_file: ""
+
 # CAN bus layout (read by control/can; the profile loader keeps it verbatim): control/can/default_bus.yaml,
 # which documents every key. One 1 Mbit/s bus per foot at 1 kHz; each drive sends statusword + position every
 # cycle and velocity + limit switches every 10th SYNC; the ATI sensors are polled every 2nd cycle (500 Hz):

@@ -11,6 +11,7 @@
 
 #include "control/common/input_error.hpp"
 #include "control/common/write_error.hpp"
+#include "control/vr/token.hpp"
 #include "control/vr/urdf.hpp"
 #include "tools/cli/trial_flags.hpp"
 
@@ -19,7 +20,7 @@ namespace forcebot::cli {
 void AddVrFlags(CLI::App* cmd, VrFlags& f) {
   cmd->add_option("--vr-listen", f.listen,
                   "serve the VR link (forcebot-vr/1 WebSocket at /ws, the browser client at /) on HOST:PORT; port 0 = "
-                  "any free port (printed, and in OUT/vr.json); any HOST other than 127.0.0.1 needs FORCEBOT_VR_TOKEN");
+                  "any free port (printed, and in OUT/vr.json); any HOST other than 127.0.0.1 needs a token (FORCEBOT_VR_TOKEN, else the profile's vr.token_file)");
   cmd->add_option("--vr-rate", f.rate_hz, "VR state messages per second (1..1000)")->capture_default_str();
 }
 
@@ -31,7 +32,8 @@ VrSession::VrSession(const VrFlags& f, const profile::RigProfile& prof, const st
   vr::ParseListen(f.listen, o.host, o.port);
   host_ = o.host;
   o.rate_hz = f.rate_hz;
-  if (const char* t = std::getenv("FORCEBOT_VR_TOKEN")) o.token = t;
+  const vr::VrToken token = vr::ResolveVrToken(std::getenv("FORCEBOT_VR_TOKEN"), prof.vr.token_file);
+  o.token = token.token;
   if (const char* origins = std::getenv("FORCEBOT_VR_ORIGINS")) {
     std::stringstream ss(origins);
     for (std::string s; std::getline(ss, s, ',');)

@@ -3,7 +3,8 @@
 // server thread, prints where it listens and writes OUT/vr.json {protocol, host, port, ws, page} before the loop;
 // Finish() stops the server and rewrites vr.json with the server's counts, and writes OUT/vr_inputs.csv (every VR
 // input as the loop took it, at its loop time: terrain, and contact beside the rig's own stance detection).
-// The token for an address other than 127.0.0.1 comes from the environment: FORCEBOT_VR_TOKEN. Extra allowed
+// The token for an address other than 127.0.0.1 comes from the environment (FORCEBOT_VR_TOKEN), else from the owner-only
+// file the profile's vr.token_file names (control/vr/token.hpp). Extra allowed
 // page origins: FORCEBOT_VR_ORIGINS (comma-separated).
 #pragma once
 
