@@ -18,7 +18,13 @@ add_library(forcebot_can
 )
 forcebot_target(forcebot_can)
 target_link_libraries(forcebot_can PUBLIC forcebot_common forcebot_runtime forcebot_profile yaml-cpp
-  nlohmann_json::nlohmann_json PRIVATE PkgConfig::SOCKETCAN)
+  PRIVATE PkgConfig::SOCKETCAN)
+
+# The JSON views of the CAN layer's typed results (bus plan, backend report): for the edges that write files, off
+# the rig's real-time library.
+add_library(forcebot_can_json can_json.cpp)
+forcebot_target(forcebot_can_json)
+target_link_libraries(forcebot_can_json PUBLIC forcebot_can nlohmann_json::nlohmann_json)
 
 # The candump decoder (`forcebot can decode`, and the simulated devices' captures): offline, not in the rig's library.
 add_library(forcebot_candump candump.cpp)
@@ -32,7 +38,7 @@ forcebot_target(forcebot_can_sim)
 target_link_libraries(forcebot_can_sim PUBLIC forcebot_can forcebot_candump)
 
 forcebot_test(can_memory_bus_test SOURCES memory_bus_test.cpp LIBS forcebot_can_sim)
-forcebot_test(can_bus_plan_test SOURCES bus_plan_test.cpp LIBS forcebot_can_sim)
+forcebot_test(can_bus_plan_test SOURCES bus_plan_test.cpp LIBS forcebot_can_sim forcebot_can_json)
 forcebot_test(can_ati_test SOURCES ati_netcan_test.cpp LIBS forcebot_can_sim)
 forcebot_test(can_ati_wire_test SOURCES ati_wire_test.cpp LIBS forcebot_can_sim)
 forcebot_test(can_canopen_test SOURCES canopen_test.cpp LIBS forcebot_can_sim)
@@ -40,7 +46,7 @@ forcebot_test(can_cia402_test SOURCES cia402_test.cpp LIBS forcebot_can_sim)
 forcebot_test(can_rig_io_test SOURCES rig_io_test.cpp LIBS forcebot_can_sim)
 forcebot_test(can_socketcan_test SOURCES socketcan_bus_test.cpp LIBS forcebot_can_sim)
 forcebot_test(can_candump_test SOURCES candump_test.cpp LIBS forcebot_can_sim)
-forcebot_test(can_backend_test SOURCES can_backend_test.cpp LIBS forcebot_can_sim)
+forcebot_test(can_backend_test SOURCES can_backend_test.cpp LIBS forcebot_can_sim forcebot_can_json)
 # The test counts allocations with malloc-backed operator new (see control/runtime/CMakeLists.txt).
 target_compile_options(can_backend_test PRIVATE -Wno-mismatched-new-delete)
 # End-to-end: the forcebot program's `can plan`, `can decode` and `rig --backend can` (tools/cli), as a process.

@@ -164,31 +164,6 @@ PlanCheck CheckPlan(const BusLayout& layout, double limit) {
   return out;
 }
 
-nlohmann::json PlanToJson(const BusPlan& plan) {
-  nlohmann::json j;
-  j["load_limit"] = plan.load_limit;
-  j["buses"] = nlohmann::json::array();
-  for (const auto& b : plan.buses) {
-    nlohmann::json jb;
-    jb["name"] = b.name;
-    jb["interface"] = b.interface;
-    jb["bitrate_bps"] = b.bitrate_bps;
-    jb["cycle_s"] = b.cycle_s;
-    jb["frames"] = nlohmann::json::array();
-    for (const auto& f : b.frames) {
-      jb["frames"].push_back({{"name", f.name},
-                              {"id", f.id},
-                              {"dlc", f.dlc},
-                              {"per_cycle", f.per_cycle},
-                              {"worst_bits", f.worst_bits}});
-    }
-    jb["worst_bits_per_cycle"] = b.worst_bits_per_cycle;
-    jb["load"] = b.load;
-    j["buses"].push_back(jb);
-  }
-  return j;
-}
-
 std::string PlanToText(const BusPlan& plan) {
   std::ostringstream o;
   char line[200];

@@ -1,6 +1,6 @@
 // Bus-load planning: from a BusLayout, every frame each bus carries per control cycle, its worst-case
 // length with bit stuffing, the bits per cycle and the load; a check that refuses a bus above the load
-// limit (80 % default) and says which frames to move or slow; JSON and text reports.
+// limit (80 % default) and says which frames to move or slow; a text report (JSON: can_json.hpp).
 // Worst-case bits of an 11-bit classic data frame with n data bytes (stuff bits counted at their maximum
 // over the 34 + 8n stuffable bits, fixed-form fields and 3-bit interframe space included):
 //     bits(n) = 8 n + 47 + floor((34 + 8 n - 1) / 4)
@@ -8,7 +8,6 @@
 // Runs once at start-up (allocates); not in the 1 kHz path.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -54,9 +53,7 @@ struct PlanCheck {
 // sensor less often, send a PDO less often.
 PlanCheck CheckPlan(const BusLayout& layout, double limit = -1);
 
-// {"buses": [{"name", "interface", "bitrate_bps", "cycle_s", "frames": [{"name","id","dlc","per_cycle",
-//   "worst_bits"}], "worst_bits_per_cycle", "load"}], "load_limit"}
-nlohmann::json PlanToJson(const BusPlan& plan);
+// The plan as JSON: PlanToJson in can_json.hpp (the edge).
 // A table per bus for the terminal.
 std::string PlanToText(const BusPlan& plan);
 

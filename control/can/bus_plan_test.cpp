@@ -1,5 +1,6 @@
 // Tests of the bus layout parser and the bus-load plan, with the hand count of the default layout.
 #include "control/can/bus_plan.hpp"
+#include "control/can/can_json.hpp"
 
 #include <gtest/gtest.h>
 

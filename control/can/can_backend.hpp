@@ -35,13 +35,13 @@
 #include <atomic>
 #include <functional>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "control/can/bus_clock.hpp"
 #include "control/can/bus_layout.hpp"
 #include "control/can/can_bus.hpp"
+#include "control/can/can_report.hpp"
 #include "control/can/rig_io.hpp"
 #include "control/profile/rig_profile.hpp"
 #include "control/runtime/loop.hpp"
@@ -69,31 +69,6 @@ struct CanBackendOptions {
 // (a setting: below a standing adult's share per foot, above a platform's own weight and a sensor's zero offset).
 CanBackendOptions BackendOptionsFromProfile(const profile::RigProfile& profile, bool dry_run);
 
-// How the shutdown ended.
-enum class StopOutcome : uint8_t {
-  kNotRun,       // Stop() not called, or nothing was started
-  kDisabled,     // decelerated, held, disabled in order (disable operation -> shutdown -> disable voltage)
-  kLeftHolding,  // the platforms never unloaded (or their load was unknown): nothing was disabled; the drives
-                 // quick-stop and hold on their own when the host's heartbeat ends (0x1016 + 0x6007 = 3,
-                 // 0x605A = 6): the operator powers them down once the user is off
-  kTimeout,      // the ordered disable did not finish in stop_timeout_s
-  kFailed,       // the start-up had failed (nothing was enabled)
-};
-const char* StopOutcomeName(StopOutcome o);
-
-// One step of the start-up sequence: a RigIo phase, when it began and how long it took (bus time, s).
-struct StartupStep {
-  RigIoPhase phase = RigIoPhase::kIdle;
-  double start_s = 0.0;     // since the start of the sequence
-  double duration_s = 0.0;
-};
-
-// Force-to-command latency figures (us) over the run; samples = new force readings that produced a command.
-struct LatencyFigures {
-  double median_us = 0, p99_us = 0, max_us = 0;
-  std::uint64_t samples = 0;
-};
-
 class CanRigBackend : public runtime::RigBackend {
  public:
   // `buses[i]` serves layout.buses[i]; buses and clock are not owned. Throws InputError if the layout is over its
@@ -113,16 +88,17 @@ class CanRigBackend : public runtime::RigBackend {
   void Stop() override;
 
   const RigIo& Io() const { return *io_; }
-  // The start-up report: buses (interface, state, bitrate, planned load), nodes (serials, names, firmware),
-  // tares, the phase reached, the start-up time (bus time), the dry-run flag; after Stop the outcome.
-  nlohmann::json Report() const;
+  // The start-up report (can_report.hpp): buses (interface, state, bitrate, planned load), nodes (serials, names,
+  // firmware), tares, each step, the phase reached, the start-up time (bus time), the dry-run flag, the faults, the
+  // force-to-command latency; after Stop the outcome. JSON at the edge: can_json.hpp.
+  CanReport Report() const;
   std::string ReportText() const;
   // Every stop fault so far, one per line ("right_x: emcy 0x8611 following_error, ... [stop]").
   std::string FaultReport() const;
   // The description of the I/O fault Read reports ("" while there is none).
   const char* Reason() const { return reason_; }
   double StartupSeconds() const { return startup_s_; }
-  const std::vector<StartupStep>& StartupSteps() const { return startup_steps_; }
+  const std::vector<StartupStep>& StartupSteps() const { return report_.startup_steps; }
   LatencyFigures ForceToCommandLatency() const;
   double CycleSeconds() const { return cycle_s_; }
   StopOutcome Outcome() const { return outcome_; }
@@ -135,6 +111,8 @@ class CanRigBackend : public runtime::RigBackend {
   void Log(const std::string& m) const;
   bool CheckInterfaces(std::string& error);
   void ReportNodesAndTares();
+  void RunStartupSequence(double t0);  // configure, start, tare, enable: until a run phase, a failure or the timeout
+  void EndFailedStartup(double t0, std::string& error);
   void UpdateIoHealth() noexcept;
   bool PlatformsUnloaded(double now_s) const;
   void Settle(double seconds);
@@ -158,13 +136,12 @@ class CanRigBackend : public runtime::RigBackend {
   RigIoPhase failed_in_ = RigIoPhase::kIdle;
   bool aborted_ = false;
   StopOutcome outcome_ = StopOutcome::kNotRun;
-  std::vector<StartupStep> startup_steps_;
   // Force-to-command latency: the receive stamp (bus clock) of each foot's reading used this cycle, its seq, and
   // the seq whose latency was last counted.
   std::unique_ptr<runtime::StepTimer> latency_;
   double force_rx_s_[2] = {0, 0};
   std::uint64_t force_seq_[2] = {0, 0}, counted_seq_[2] = {0, 0};
-  nlohmann::json report_;
+  CanReport report_;  // what Start and Stop found; Report() adds the faults, reason and latency
 };
 
 }  // namespace forcebot::can

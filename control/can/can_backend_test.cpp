@@ -17,6 +17,7 @@
 #include <new>
 
 #include "control/can/bus_plan.hpp"
+#include "control/can/can_json.hpp"
 #include "control/can/can_session.hpp"
 #include "control/can/sim_can_devices.hpp"
 #include "control/common/input_error.hpp"
@@ -265,22 +266,33 @@ TEST(CanBackend, FullStartupReportsEveryNodeTaresAndEnables) {
     EXPECT_EQ(d->State(), DriveState::kOperationEnabled);
     EXPECT_EQ(d->Mode(), cia402::kModeCyclicSyncVelocity);
   }
-  const nlohmann::json rep = w.backend->Report();
-  ASSERT_EQ(rep["nodes"].size(), 6u);
-  const std::string nodes = rep["nodes"].dump();
+  const CanReport rep = w.backend->Report();
+  ASSERT_EQ(rep.nodes.size(), 6u);
+  std::string nodes;
+  for (const std::string& n : rep.nodes) nodes += n + "\n";
   for (const char* s : {"right_x node 1: serial 1001", "right_z node 2: serial 1002", "left_x node 3: serial 1003",
                         "left_z node 4: serial 1004", "serial 'FT-R-001'", "serial 'FT-L-002'"}) {
     EXPECT_NE(nodes.find(s), std::string::npos) << s << " in " << nodes;
   }
-  ASSERT_EQ(rep["tare"].size(), 2u);
-  for (const auto& t : rep["tare"]) {
-    const double F = std::hypot(t["untared_force_N"][0].get<double>(), t["untared_force_N"][1].get<double>(),
-                                t["untared_force_N"][2].get<double>());
+  ASSERT_EQ(rep.tare.size(), 2u);
+  for (const TareReport& t : rep.tare) {
+    const double F = std::hypot(t.untared.fx_N, t.untared.fy_N, t.untared.fz_N);
     EXPECT_GT(F, 1.0);    // the simulated gauges have a zero offset: the tare removed something
     EXPECT_LT(F, 250.0);  // and it was not a user
   }
-  EXPECT_EQ(rep["phase"], "running");
-  EXPECT_EQ(rep["dry_run"], false);
+  ASSERT_TRUE(rep.phase.has_value());
+  EXPECT_EQ(*rep.phase, RigIoPhase::kRunning);
+  EXPECT_FALSE(rep.dry_run);
+  // The JSON view at the edge carries the same figures under the documented keys.
+  const nlohmann::json j = ToJson(rep);
+  EXPECT_EQ(j["phase"], "running");
+  EXPECT_EQ(j["dry_run"], false);
+  ASSERT_EQ(j["nodes"].size(), 6u);
+  ASSERT_EQ(j["tare"].size(), 2u);
+  EXPECT_EQ(j["tare"][0]["untared_force_N"][2].get<double>(), rep.tare[0].untared.fz_N);
+  ASSERT_EQ(j["startup_steps"].size(), rep.startup_steps.size());
+  EXPECT_EQ(j["startup_steps"].back()["step"], "running");
+  EXPECT_EQ(j["buses"].size(), 2u);
   EXPECT_GT(w.backend->StartupSeconds(), 0.0);
   EXPECT_LT(w.backend->StartupSeconds(), 1.0);
   // The first reading after the start-up: tared, fresh, E-stop fresh, no fault, positions where parked.
@@ -372,7 +384,8 @@ TEST(CanBackend, UserStepsOffThenTheShutdownDisablesInOrder) {
     EXPECT_EQ(d->State(), DriveState::kSwitchOnDisabled);
     EXPECT_NEAR(d->VelocityCountsPerS(), 0.0, 1.0);
   }
-  EXPECT_EQ(w.backend->Report()["stop_outcome"], "disabled");
+  EXPECT_EQ(w.backend->Report().stop_outcome, StopOutcome::kDisabled);
+  EXPECT_EQ(ToJson(w.backend->Report())["stop_outcome"], "disabled");
 }
 
 TEST(CanBackend, SignalStopIsTheSupervisorsSafeStop) {
@@ -693,7 +706,7 @@ TEST(CanBackend, DryRunNeverEnables) {
     EXPECT_EQ(d->State(), DriveState::kSwitchOnDisabled);
     EXPECT_EQ(d->VelocityCountsPerS(), 0.0);
   }
-  EXPECT_EQ(w.backend->Report()["dry_run"], true);
+  EXPECT_TRUE(w.backend->Report().dry_run);
 }
 
 // ---- the mappings: units, direction, offset, limit switches, sensor axes ----

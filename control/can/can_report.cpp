@@ -1,4 +1,7 @@
-// The CAN backend's reports (see can_backend.hpp): the fault report, the JSON start-up report, its text form.
+// The CAN backend's reports (see can_backend.hpp, can_report.hpp): the fault report, the typed start-up report, its
+// text form. JSON is written at the edge (can_json.cpp).
+#include "control/can/can_report.hpp"
+
 #include "control/can/can_backend.hpp"
 #include "control/can/text_format.hpp"
 
@@ -14,48 +17,34 @@ std::string CanRigBackend::FaultReport() const {
   return s;
 }
 
-nlohmann::json CanRigBackend::Report() const {
-  nlohmann::json j = report_;
-  nlohmann::json faults = nlohmann::json::array();
+CanReport CanRigBackend::Report() const {
+  CanReport r = report_;
   const RigIoFaults& f = io_->Faults();
-  for (int i = 0; i < f.size; ++i) faults.push_back(RigIoFaults::Describe(f.entries[i]));
-  j["faults"] = faults;
-  j["reason"] = reason_;
-  j["stop_outcome"] = StopOutcomeName(outcome_);
-  const LatencyFigures l = ForceToCommandLatency();
-  j["force_to_command_latency_us"] = {{"median", l.median_us}, {"p99", l.p99_us}, {"max", l.max_us},
-                                      {"samples", l.samples},
-                                      {"definition", "per new force reading: from the receive stamp of its last "
-                                                     "frame to the send time of the RPDOs carrying the command "
-                                                     "computed from it"}};
-  return j;
+  r.faults.clear();
+  for (int i = 0; i < f.size; ++i) r.faults.push_back(RigIoFaults::Describe(f.entries[i]));
+  r.reason = reason_;
+  r.stop_outcome = outcome_;
+  r.force_to_command_latency = ForceToCommandLatency();
+  return r;
 }
 
-std::string CanRigBackend::ReportText() const {
-  const nlohmann::json j = Report();
-  std::string s = std::string("CAN rig") + (options_.io.dry_run ? " (dry run)" : "") + "\n";
-  if (j.contains("buses")) {
-    for (const auto& b : j["buses"]) {
-      s += "  bus " + b["name"].get<std::string>() + " on " + b["interface"].get<std::string>() + ": " +
-           b["state"].get<std::string>() + ", planned load " + FmtF(100.0 * b["planned_load"].get<double>(), 1) + " %" +
-           "\n";
-    }
+std::string CanRigBackend::ReportText() const { return CanReportText(Report(), FaultReport()); }
+
+std::string CanReportText(const CanReport& r, const std::string& stop_faults) {
+  std::string s = std::string("CAN rig") + (r.dry_run ? " (dry run)" : "") + "\n";
+  for (const BusCheckReport& b : r.buses) {
+    s += "  bus " + b.name + " on " + b.interface + ": " + BusStateName(b.state) + ", planned load " +
+         FmtF(100.0 * b.planned_load, 1) + " %\n";
   }
-  if (j.contains("nodes")) {
-    for (const auto& n : j["nodes"]) s += "  " + n.get<std::string>() + "\n";
+  for (const std::string& n : r.nodes) s += "  " + n + "\n";
+  for (const TareReport& t : r.tare) {
+    s += "  tare " + t.sensor + ": untared F = (" + FmtF(t.untared.fx_N, 1) + ", " + FmtF(t.untared.fy_N, 1) + ", " +
+         FmtF(t.untared.fz_N, 1) + ") N\n";
   }
-  if (j.contains("tare")) {
-    for (const auto& t : j["tare"]) {
-      const auto& F = t["untared_force_N"];
-      s += "  tare " + t["sensor"].get<std::string>() + ": untared F = (" + FmtF(F[0].get<double>(), 1) + ", " +
-           FmtF(F[1].get<double>(), 1) + ", " + FmtF(F[2].get<double>(), 1) + ") N\n";
-    }
-  }
-  if (j.contains("startup_s")) s += "  start-up " + FmtF(j["startup_s"].get<double>(), 3) + " s" + "\n";
-  if (j.contains("phase")) s += "  phase " + j["phase"].get<std::string>() + "\n";
-  const std::string faults = FaultReport();
-  if (!faults.empty()) s += "  stop faults:\n" + faults;
-  s += "  shutdown: " + std::string(StopOutcomeName(outcome_)) + "\n";
+  if (r.sequence_ran) s += "  start-up " + FmtF(r.startup_s, 3) + " s\n";
+  if (r.phase) s += std::string("  phase ") + RigIoPhaseName(*r.phase) + "\n";
+  if (!stop_faults.empty()) s += "  stop faults:\n" + stop_faults;
+  s += "  shutdown: " + std::string(StopOutcomeName(r.stop_outcome)) + "\n";
   return s;
 }
 

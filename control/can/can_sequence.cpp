@@ -29,25 +29,26 @@ void CanRigBackend::Settle(double seconds) {
   }
 }
 
-// 1. The interfaces: up, and (SocketCAN) at the layout's bitrate. Fills report_["buses"].
+// 1. The interfaces: up, and (SocketCAN) at the layout's bitrate. Fills report_.buses.
 bool CanRigBackend::CheckInterfaces(std::string& error) {
   const BusPlan plan = PlanBuses(layout_);
-  nlohmann::json jbuses = nlohmann::json::array();
   std::string problems;
+  report_.interfaces_checked = true;
   for (size_t i = 0; i < buses_.size(); ++i) {
     const BusEntry& e = layout_.buses[i];
     const std::string who = "bus " + e.name + " (" + e.interface + ")";
-    nlohmann::json jb = {{"name", e.name}, {"interface", e.interface}, {"bitrate_bps", e.bitrate_bps},
-                         {"planned_load", plan.buses[i].load}};
+    BusCheckReport br;
+    br.name = e.name;
+    br.interface = e.interface;
+    br.bitrate_bps = e.bitrate_bps;
+    br.planned_load = plan.buses[i].load;
     if (CanBus* s = buses_[i]; s->HasInterface()) {
+      br.has_interface = true;
       s->RefreshState();
       InterfaceInfo info;
       std::string qerr;
       if (s->QueryInterface(&info, &qerr)) {
-        jb["interface_bitrate_bps"] = info.bitrate_bps;
-        jb["netlink_state"] = info.state_name;
-        jb["tx_errors"] = info.tx_errors;
-        jb["rx_errors"] = info.rx_errors;
+        br.netlink = info;
         if (std::fabs(double(info.bitrate_bps) - e.bitrate_bps) > 0.5) {
           problems += "  " + who + ": the interface runs at " + std::to_string(info.bitrate_bps) +
                       " bit/s, the layout says " + FmtF(e.bitrate_bps, 0) +
@@ -59,21 +60,17 @@ bool CanRigBackend::CheckInterfaces(std::string& error) {
         }
       } else if (options_.require_bitrate) {
         problems += "  " + who + ": " + qerr + "\n";
-      } else {
-        jb["interface_bitrate_bps"] = nullptr;
       }
     }
-    const BusState st = buses_[i]->State();
-    jb["state"] = BusStateName(st);
-    if (st == BusState::kBusOff || st == BusState::kDown) {
-      problems += "  " + who + ": " + BusStateName(st) + "\n";
+    br.state = buses_[i]->State();
+    if (br.state == BusState::kBusOff || br.state == BusState::kDown) {
+      problems += "  " + who + ": " + BusStateName(br.state) + "\n";
     }
-    jbuses.push_back(jb);
+    report_.buses.push_back(std::move(br));
   }
-  report_["buses"] = jbuses;
   if (!problems.empty()) {
     error = "CAN interfaces not ready, the rig does not start:\n" + problems;
-    report_["error"] = error;
+    report_.error = error;
     outcome_ = StopOutcome::kFailed;
     return false;
   }
@@ -81,7 +78,8 @@ bool CanRigBackend::CheckInterfaces(std::string& error) {
 }
 
 bool CanRigBackend::Start(std::string& error) {
-  report_ = nlohmann::json::object();
+  report_ = CanReport{};
+  report_.dry_run = options_.io.dry_run;
   outcome_ = StopOutcome::kNotRun;
   io_health_ = Health{};
   first_fault_ = -1;
@@ -90,7 +88,6 @@ bool CanRigBackend::Start(std::string& error) {
   started_ = false;
   failed_in_ = RigIoPhase::kIdle;
   aborted_ = false;
-  report_["dry_run"] = options_.io.dry_run;
 
   if (!CheckInterfaces(error)) return false;
 
@@ -98,53 +95,18 @@ bool CanRigBackend::Start(std::string& error) {
   Log("start-up: checking every node, configuring; stay off the platforms (the force sensors are tared)");
   now_s_ = clock_->Tick(cycle_s_);
   const double t0 = now_s_;
-  io_->BeginStartup(now_s_);
-  RigIoPhase last = io_->Phase();
-  startup_steps_.clear();
-  startup_steps_.push_back({last, 0.0, 0.0});
-  while (true) {
-    TickAndProcess();
-    const RigIoPhase p = io_->Phase();
-    if (p != last) {
-      startup_steps_.back().duration_s = now_s_ - t0 - startup_steps_.back().start_s;
-      startup_steps_.push_back({p, now_s_ - t0, 0.0});
-      if (p == RigIoPhase::kFailed) failed_in_ = last;
-      if (p == RigIoPhase::kTaring) Log("start-up: every node answered; taring the force sensors");
-      if (p == RigIoPhase::kEnabling) Log(options_.io.dry_run ? "start-up: dry run, not enabling the drives"
-                                                               : "start-up: enabling the drives");
-      last = p;
-    }
-    if (IsRunPhase(p) || p == RigIoPhase::kFailed) break;
-    const bool aborted = options_.abort && options_.abort->load(std::memory_order_relaxed);
-    if (aborted || now_s_ - t0 > options_.start_timeout_s) {
-      failed_in_ = p;
-      aborted_ = aborted;
-      io_->RequestStop(now_s_);
-      break;
-    }
-  }
+  RunStartupSequence(t0);
   startup_s_ = now_s_ - t0;
-  report_["startup_s"] = startup_s_;
+  report_.sequence_ran = true;
+  report_.startup_s = startup_s_;
   ReportNodesAndTares();
 
   const RigIoPhase p = io_->Phase();
   if (!IsRunPhase(p)) {
-    // Let the disable requests go out and the drives settle; nothing was enabled.
-    const double end = now_s_ + options_.stop_timeout_s;
-    while (io_->Phase() != RigIoPhase::kFailed && io_->Phase() != RigIoPhase::kStopped && now_s_ < end) {
-      TickAndProcess();
-    }
-    Settle(options_.io.state_timeout_s);
-    error = std::string("CAN start-up failed while ") + RigIoPhaseName(failed_in_) +
-            (aborted_ ? " (aborted by a signal)" : now_s_ - t0 > options_.start_timeout_s ? " (start-up timeout)" : "") +
-            ", the drives were not enabled:\n" + FaultReport();
-    report_["phase"] = RigIoPhaseName(io_->Phase());
-    report_["failed_in"] = RigIoPhaseName(failed_in_);
-    report_["error"] = error;
-    outcome_ = StopOutcome::kFailed;
+    EndFailedStartup(t0, error);
     return false;
   }
-  report_["phase"] = RigIoPhaseName(p);
+  report_.phase = p;
   Log(std::string("start-up: ") + (p == RigIoPhase::kReady ? "dry run ready (drives at Ready to switch on)"
                                                             : "running (drives enabled)") +
       " after " + FmtF(startup_s_, 3) + " s");
@@ -152,26 +114,64 @@ bool CanRigBackend::Start(std::string& error) {
   return true;
 }
 
-// The start-up report's steps, nodes (serials, names, firmware) and tares (the untared mean wrench per sensor).
-void CanRigBackend::ReportNodesAndTares() {
-  nlohmann::json steps = nlohmann::json::array();
-  for (const StartupStep& st : startup_steps_) {
-    steps.push_back({{"step", RigIoPhaseName(st.phase)}, {"start_s", st.start_s}, {"duration_s", st.duration_s}});
-  }
-  report_["startup_steps"] = steps;
-  report_["nodes"] = io_->NodeReport();
-  for (const auto& n : io_->NodeReport()) Log("  " + n);
-  nlohmann::json tares = nlohmann::json::array();
-  for (int f = 0; f < 2; ++f) {
-    ati::Wrench w;
-    if (io_->TareWrench(Foot(f), &w)) {
-      tares.push_back({{"sensor", ati_[f]->name},
-                       {"foot", FootName(Foot(f))},
-                       {"untared_force_N", {w.fx_N, w.fy_N, w.fz_N}},
-                       {"untared_torque_Nm", {w.tx_Nm, w.ty_Nm, w.tz_Nm}}});
+// RigIo's start-up from now_s_ = t0, one cycle per clock tick, each phase change a step (with its duration).
+void CanRigBackend::RunStartupSequence(double t0) {
+  io_->BeginStartup(now_s_);
+  RigIoPhase last = io_->Phase();
+  std::vector<StartupStep>& steps = report_.startup_steps;
+  steps.push_back({last, 0.0, 0.0});
+  while (true) {
+    TickAndProcess();
+    const RigIoPhase p = io_->Phase();
+    if (p != last) {
+      steps.back().duration_s = now_s_ - t0 - steps.back().start_s;
+      steps.push_back({p, now_s_ - t0, 0.0});
+      if (p == RigIoPhase::kFailed) failed_in_ = last;
+      if (p == RigIoPhase::kTaring) Log("start-up: every node answered; taring the force sensors");
+      if (p == RigIoPhase::kEnabling) Log(options_.io.dry_run ? "start-up: dry run, not enabling the drives"
+                                                               : "start-up: enabling the drives");
+      last = p;
+    }
+    if (IsRunPhase(p) || p == RigIoPhase::kFailed) return;
+    const bool aborted = options_.abort && options_.abort->load(std::memory_order_relaxed);
+    if (aborted || now_s_ - t0 > options_.start_timeout_s) {
+      failed_in_ = p;
+      aborted_ = aborted;
+      io_->RequestStop(now_s_);
+      return;
     }
   }
-  report_["tare"] = tares;
+}
+
+// The start-up did not reach a run phase: let the disable requests go out and the drives settle (nothing was
+// enabled), then say where and why it failed.
+void CanRigBackend::EndFailedStartup(double t0, std::string& error) {
+  const double end = now_s_ + options_.stop_timeout_s;
+  while (io_->Phase() != RigIoPhase::kFailed && io_->Phase() != RigIoPhase::kStopped && now_s_ < end) {
+    TickAndProcess();
+  }
+  Settle(options_.io.state_timeout_s);
+  error = std::string("CAN start-up failed while ") + RigIoPhaseName(failed_in_) +
+          (aborted_ ? " (aborted by a signal)" : now_s_ - t0 > options_.start_timeout_s ? " (start-up timeout)" : "") +
+          ", the drives were not enabled:\n" + FaultReport();
+  report_.phase = io_->Phase();
+  report_.failed_in = failed_in_;
+  report_.error = error;
+  outcome_ = StopOutcome::kFailed;
+}
+
+// The start-up report's nodes (serials, names, firmware) and tares (the untared mean wrench per sensor).
+void CanRigBackend::ReportNodesAndTares() {
+  report_.nodes = io_->NodeReport();
+  for (const auto& n : report_.nodes) Log("  " + n);
+  for (int f = 0; f < 2; ++f) {
+    TareReport t;
+    if (io_->TareWrench(Foot(f), &t.untared)) {
+      t.sensor = ati_[f]->name;
+      t.foot = Foot(f);
+      report_.tare.push_back(std::move(t));
+    }
+  }
 }
 
 bool CanRigBackend::PlatformsUnloaded(double now_s) const {
@@ -213,7 +213,6 @@ void CanRigBackend::Stop() {
             FmtF(options_.unload_timeout_s, 1) +
             " s: the drives are NOT disabled; they quick-stop and hold when the host heartbeat ends. Power "
             "them down once the user is off.");
-        report_["stop_outcome"] = StopOutcomeName(outcome_);
         return;
       }
     }
@@ -229,7 +228,6 @@ void CanRigBackend::Stop() {
                                                                                           : StopOutcome::kTimeout;
   // A few more cycles so the last controlwords reach the drives.
   Settle(10 * cycle_s_);
-  report_["stop_outcome"] = StopOutcomeName(outcome_);
   Log(std::string("stop: ") + StopOutcomeName(outcome_));
 }
 

@@ -7,7 +7,7 @@ target_link_libraries(forcebot_sim PUBLIC forcebot_common forcebot_gantry PRIVAT
 # real CAN backend.
 add_library(forcebot_can_rehearsal can_rehearsal.cpp)
 forcebot_target(forcebot_can_rehearsal)
-target_link_libraries(forcebot_can_rehearsal PUBLIC forcebot_sim forcebot_can nlohmann_json::nlohmann_json
+target_link_libraries(forcebot_can_rehearsal PUBLIC forcebot_sim forcebot_can forcebot_can_json nlohmann_json::nlohmann_json
                       PRIVATE forcebot_can_sim)
 
 forcebot_test(sim_test

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "control/can/bus_plan.hpp"
+#include "control/can/can_json.hpp"
 #include "control/can/sim_can_devices.hpp"
 #include "control/common/input_error.hpp"
 
@@ -138,7 +139,7 @@ void CanRehearsal::MeasureBusLoad() {
       bits += double(n) * can::WorstCaseFrameBits(dlc);
     }
     CanBusLoad l;
-    l.name = layout_.buses[i].name;
+    l.bus = layout_.buses[i].name;
     l.planned_load = plan.buses[i].load;
     l.window_s = window_s;
     l.frames = frames;
@@ -155,23 +156,14 @@ void CanRehearsal::Stop() {
   plant_.Stop();
 }
 
-nlohmann::json CanRehearsal::Report() const {
-  nlohmann::json j = backend_->Report();
-  j["backend"] = "can-sim";
-  nlohmann::json loads = nlohmann::json::array();
-  for (const CanBusLoad& l : bus_load_) {
-    loads.push_back({{"bus", l.name},
-                     {"planned_load", l.planned_load},
-                     {"measured_load", l.measured_load},
-                     {"difference_points", 100.0 * (l.measured_load - l.planned_load)},
-                     {"window_s", l.window_s},
-                     {"frames", l.frames}});
-  }
-  j["bus_load"] = loads;
-  j["bus_load_basis"] = "frames counted on each in-memory bus over the loop (both directions), each at the "
-                        "planner's worst-case frame length (bus_plan.hpp), over bitrate x window";
-  return j;
+can::CanReport CanRehearsal::TypedReport() const {
+  can::CanReport r = backend_->Report();
+  r.backend = "can-sim";
+  r.bus_load = bus_load_;
+  return r;
 }
+
+nlohmann::json CanRehearsal::Report() const { return can::ToJson(TypedReport()); }
 
 void CanRehearsal::InjectBusOff(int bus) {
   if (bus >= 0 && static_cast<std::size_t>(bus) < layout_.buses.size()) devices_->Bus(static_cast<std::size_t>(bus)).InjectBusOff(false);

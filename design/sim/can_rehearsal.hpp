@@ -50,13 +50,7 @@ class SimAti;
 namespace forcebot::sim {
 
 // One bus's load: planned (worst case, bus_plan.hpp) and measured on the in-memory bus over the loop.
-struct CanBusLoad {
-  std::string name;
-  double planned_load = 0;   // fraction of the bitrate
-  double measured_load = 0;  // frames on the wire x worst-case bits / (bitrate x window)
-  double window_s = 0;       // bus time measured over
-  std::uint64_t frames = 0;
-};
+using CanBusLoad = can::BusLoadReport;
 
 class CanRehearsal : public runtime::RigBackend {
  public:
@@ -78,8 +72,9 @@ class CanRehearsal : public runtime::RigBackend {
   const can::CanRigBackend& backend() const { return *backend_; }
   // Per bus, valid after Stop().
   const std::vector<CanBusLoad>& bus_load() const { return bus_load_; }
-  // can.json: the CAN backend's report (buses, nodes, tare, start-up steps, faults, shutdown), the measured bus
-  // load beside the plan, and force_to_command_latency_us.
+  // The CAN backend's report (buses, nodes, tare, start-up steps, faults, shutdown, force-to-command latency) with
+  // the measured bus load beside the plan, typed; Report() is can.json's content (can_json.hpp).
+  can::CanReport TypedReport() const;
   nlohmann::json Report() const;
 
  private:

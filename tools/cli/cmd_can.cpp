@@ -21,6 +21,7 @@
 
 #include "control/can/bus_layout.hpp"
 #include "control/can/bus_plan.hpp"
+#include "control/can/can_json.hpp"
 #include "control/can/candump.hpp"
 #include "control/common/input_error.hpp"
 #include "control/common/write_error.hpp"

@@ -13,6 +13,7 @@
 
 #include "control/can/bus_plan.hpp"
 #include "control/can/can_backend.hpp"
+#include "control/can/can_json.hpp"
 #include "control/can/can_session.hpp"
 #include "control/can/rig_io.hpp"
 #include "control/can/socketcan_bus.hpp"
@@ -110,7 +111,7 @@ int RunRigCan(const RigCanOptions& o) {
   out.AddInput(o.profile);
   const std::string report_path = out.Path() + "/can_report.json";
   auto write_report = [&](const nlohmann::json& extra) {
-    nlohmann::json j = backend.Report();
+    nlohmann::json j = can::ToJson(backend.Report());
     j["profile"] = o.profile;
     for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
     WriteFileChecked(report_path, j.dump(2) + "\n");
