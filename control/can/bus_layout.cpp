@@ -13,8 +13,6 @@
 
 namespace forcebot::can {
 
-const char* FootName(Foot f) { return f == Foot::kRight ? "right" : "left"; }
-const char* AxisName(AxisId a) { return a == AxisId::kX ? "x" : "z"; }
 
 namespace {
 
@@ -169,9 +167,9 @@ DriveLayout ParseDrive(const Reader& r) {
   d.foot = ParseFoot(r);
   const std::string axis = r.String("axis");
   if (axis == "x") {
-    d.axis = AxisId::kX;
+    d.axis = Axis::kX;
   } else if (axis == "z") {
-    d.axis = AxisId::kZ;
+    d.axis = Axis::kZ;
   } else {
     r.Fail(r.Get("axis"), r.Key("axis"), "expected 'x' or 'z', got '" + axis + "'");
   }
@@ -398,8 +396,8 @@ BusLayout LoadBusLayout(const std::string& path) {
 std::vector<std::string> ValidateBusLayout(const BusLayout& L) {
   std::vector<std::string> problems;
   std::set<std::string> names;
-  std::map<std::pair<int, int>, std::string> drive_of;  // (foot, axis) -> drive
-  std::map<int, std::string> ati_of;                    // foot -> sensor
+  std::map<std::pair<Foot, Axis>, std::string> drive_of;  // (foot, axis) -> drive
+  std::map<Foot, std::string> ati_of;                     // foot -> sensor
   std::set<std::string> bus_names, interfaces;
   int estops = 0;
   for (const auto& b : L.buses) {
@@ -434,7 +432,7 @@ std::vector<std::string> ValidateBusLayout(const BusLayout& L) {
       if (d.node_id == L.host_node_id) {
         problems.push_back("drive " + d.name + ": node id " + std::to_string(d.node_id) + " is the host's");
       }
-      const auto key = std::make_pair(int(d.foot), int(d.axis));
+      const auto key = std::make_pair(d.foot, d.axis);
       if (drive_of.count(key)) {
         problems.push_back(std::string("foot ") + FootName(d.foot) + " axis " + AxisName(d.axis) +
                            " driven by both " + drive_of[key] + " and " + d.name);
@@ -450,11 +448,11 @@ std::vector<std::string> ValidateBusLayout(const BusLayout& L) {
     }
     for (const auto& a : b.ati) {
       if (!names.insert(a.name).second) problems.push_back("device name '" + a.name + "' used twice");
-      if (ati_of.count(int(a.foot))) {
-        problems.push_back(std::string("foot ") + FootName(a.foot) + " has two ATI sensors: " + ati_of[int(a.foot)] +
+      if (ati_of.count(a.foot)) {
+        problems.push_back(std::string("foot ") + FootName(a.foot) + " has two ATI sensors: " + ati_of[a.foot] +
                            " and " + a.name);
       }
-      ati_of[int(a.foot)] = a.name;
+      ati_of[a.foot] = a.name;
       for (uint32_t op = 0; op < 16; ++op) claim((uint32_t(a.base_id) << 4) | op, a.name);
     }
   }

@@ -10,16 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "control/common/rig_axes.hpp"
+
 namespace YAML {
 class Node;
 }
 
 namespace forcebot::can {
-
-enum class Foot : uint8_t { kRight = 0, kLeft = 1 };
-enum class AxisId : uint8_t { kX = 0, kZ = 1 };
-const char* FootName(Foot f);
-const char* AxisName(AxisId a);
 
 // A CiA 402 / CiA 301 object that may appear in a PDO map.
 struct PdoObjectInfo {
@@ -44,7 +41,7 @@ struct DriveLayout {
   std::string name;                  // e.g. "right_x"
   int node_id = 0;                   // 1..127
   Foot foot = Foot::kRight;
-  AxisId axis = AxisId::kX;
+  Axis axis = Axis::kX;
   std::vector<PdoLayout> rpdo;       // host -> drive
   std::vector<PdoLayout> tpdo;       // drive -> host
   double heartbeat_period_s = 0.1;   // drive's producer time (0x1017)

@@ -172,7 +172,7 @@ TEST(BusLayoutParse, CollidingIdsAndDuplicateAxesAreRefused) {
   EXPECT_NE(problems[0].find("0x10 used by both estop and right_ft"), std::string::npos) << problems[0];
 
   L = LoadBusLayout(kDefault);
-  L.buses[1].drives[0].axis = AxisId::kZ;
+  L.buses[1].drives[0].axis = Axis::kZ;
   L.buses[1].drives[0].foot = Foot::kLeft;  // left_x now claims left z too
   problems = ValidateBusLayout(L);
   ASSERT_EQ(problems.size(), 1u);

@@ -77,27 +77,27 @@ CanRigBackend::CanRigBackend(const BusLayout& layout, std::vector<CanBus*> buses
                                       "supervisor needs its heartbeat, the rig cannot run without it");
   }
   // Every axis driven, every foot sensed, and the per-axis mapping.
-  bool have_drive[2][2] = {{false, false}, {false, false}};
+  PerRigAxis<bool> have_drive;
   for (const auto& e : layout_.buses) {
     for (const auto& d : e.drives) {
-      AxisMap& m = axis_[int(d.foot)][int(d.axis)];
+      AxisMap& m = axis_[d.foot][d.axis];
       m.direction = d.direction;
       m.offset_m = d.position_offset_m;
       const PdoLayout* v = d.TpdoWith(0x606C);
       m.velocity_every_cycle = v && v->every_cycles == 1;
-      have_drive[int(d.foot)][int(d.axis)] = true;
+      have_drive[d.foot][d.axis] = true;
     }
-    for (const auto& a : e.ati) ati_[int(a.foot)] = &a;
+    for (const auto& a : e.ati) ati_[a.foot] = &a;
   }
-  for (int f = 0; f < 2; ++f) {
-    for (int a = 0; a < 2; ++a) {
-      if (!have_drive[f][a]) {
-        throw InputError(layout_.origin + ": the bus layout has no drive for foot " + FootName(Foot(f)) + " axis " +
-                         AxisName(AxisId(a)) + " (the controller drives all four axes)");
-      }
+  for (RigAxis a : kRigAxes) {
+    if (!have_drive[a]) {
+      throw InputError(layout_.origin + ": the bus layout has no drive for foot " + FootName(a.foot) + " axis " +
+                       AxisName(a.axis) + " (the controller drives all four axes)");
     }
+  }
+  for (Foot f : kFeet) {
     if (!ati_[f]) {
-      throw InputError(layout_.origin + ": the bus layout has no ATI sensor for foot " + FootName(Foot(f)));
+      throw InputError(layout_.origin + ": the bus layout has no ATI sensor for foot " + FootName(f));
     }
   }
   // RigIo checks the load budget (with suggestions), the bus count and the cycles.
@@ -174,11 +174,11 @@ void CanRigBackend::Read(double t_s, runtime::RigReadings& out) noexcept {
   const double off_s = now_s_ - t_s;  // bus clock - loop clock, this cycle
   const RigIoInputs& in = io_->Inputs();
   out.t_s = t_s;
-  for (int f = 0; f < 2; ++f) {
+  for (Foot f : kFeet) {
     const FootIo& fi = in.foot[f];
-    runtime::FootReading& fr = out.foot[f];
-    runtime::AxisReading* axes[2] = {&fr.x, &fr.z};
-    for (int a = 0; a < 2; ++a) {
+    runtime::FootReading& fr = out.foot[Index(f)];
+    const PerAxis<runtime::AxisReading*> axes{{&fr.x, &fr.z}};
+    for (Axis a : kAxes) {
       const cia402::DriveStatus& d = fi.axis[a].drive;
       const AxisMap& m = axis_[f][a];
       runtime::AxisReading& r = *axes[a];
@@ -216,18 +216,16 @@ void CanRigBackend::Read(double t_s, runtime::RigReadings& out) noexcept {
 
 void CanRigBackend::Write(double, const runtime::RigCommands& commands) noexcept {
   RigIoCommands c;
-  for (int f = 0; f < 2; ++f) {
-    for (int a = 0; a < 2; ++a) {
-      // Rig frame -> drive frame; the supervisor has judged and limited the command (no second clamp here).
-      const runtime::AxisCommand& ac = commands.axis[2 * f + a];
-      c.v_drive_mps[f][a] = axis_[f][a].direction * (ac.enable ? ac.velocity_mps : 0.0);
-    }
+  for (RigAxis a : kRigAxes) {
+    // Rig frame -> drive frame; the supervisor has judged and limited the command (no second clamp here).
+    const runtime::AxisCommand& ac = commands.axis[a.Ordinal()];
+    c.v_drive_mps[a] = axis_[a].direction * (ac.enable ? ac.velocity_mps : 0.0);
   }
   io_->SetCommands(c);
   io_->ProcessTx(now_s_);
   // The RPDOs just sent carry the command computed from this cycle's readings: time each new reading to them.
   const double sent_s = clock_->Now();
-  for (int f = 0; f < 2; ++f) {
+  for (Foot f : kFeet) {
     if (force_seq_[f] == 0 || force_seq_[f] == counted_seq_[f]) continue;
     counted_seq_[f] = force_seq_[f];
     latency_->Add((sent_s - force_rx_s_[f]) * 1e6);

@@ -123,8 +123,8 @@ class CanRigBackend : public runtime::RigBackend {
   BusClock* clock_;
   CanBackendOptions options_;
   std::unique_ptr<RigIo> io_;
-  AxisMap axis_[2][2];
-  const AtiLayout* ati_[2] = {nullptr, nullptr};
+  PerRigAxis<AxisMap> axis_;
+  PerFoot<const AtiLayout*> ati_{{nullptr, nullptr}};
   double now_s_ = 0.0;
   double cycle_s_ = 0.001;
   Health io_health_;
@@ -139,8 +139,8 @@ class CanRigBackend : public runtime::RigBackend {
   // Force-to-command latency: the receive stamp (bus clock) of each foot's reading used this cycle, its seq, and
   // the seq whose latency was last counted.
   std::unique_ptr<runtime::StepTimer> latency_;
-  double force_rx_s_[2] = {0, 0};
-  std::uint64_t force_seq_[2] = {0, 0}, counted_seq_[2] = {0, 0};
+  PerFoot<double> force_rx_s_;
+  PerFoot<std::uint64_t> force_seq_, counted_seq_;
   CanReport report_;  // what Start and Stop found; Report() adds the faults, reason and latency
 };
 

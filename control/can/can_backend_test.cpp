@@ -83,8 +83,8 @@ struct World {
     // The platforms start where the rig is parked: X mid-travel, Z on the virtual ground.
     const double ground = Profile().workspace.ground_z_m;
     for (Foot f : {Foot::kRight, Foot::kLeft}) {
-      const DriveLayout& dz = FindDrive(f, AxisId::kZ);
-      sim.Drive(f, AxisId::kZ).SetPositionCounts(
+      const DriveLayout& dz = FindDrive(f, Axis::kZ);
+      sim.Drive(f, Axis::kZ).SetPositionCounts(
           (ground - dz.position_offset_m) / dz.direction / MetresPerCount(Profile().z.drivetrain));
     }
     options = BackendOptionsFromProfile(Profile(), dry_run);
@@ -94,7 +94,7 @@ struct World {
   static double MetresPerCount(const profile::Drivetrain& d) {
     return d.travel_per_rev_m / (d.gear_ratio * d.encoder_counts_per_rev);  // independent of DriveUnits
   }
-  const DriveLayout& FindDrive(Foot f, AxisId a) const {
+  const DriveLayout& FindDrive(Foot f, Axis a) const {
     for (const auto& b : layout.buses) {
       for (const auto& d : b.drives) {
         if (d.foot == f && d.axis == a) return d;
@@ -138,7 +138,7 @@ struct World {
       if (ever_enabled && Disabled(d->State()) && !allow_disable) disabled_while_running = true;
     }
   }
-  cia402::SimDrive& d(Foot f, AxisId a) { return sim.Drive(f, a); }
+  cia402::SimDrive& d(Foot f, Axis a) { return sim.Drive(f, a); }
 
   BusLayout layout;
   SimCanDevices sim;
@@ -345,10 +345,10 @@ TEST(CanBackend, TenSecondsStandingUserWithTheControllerInTheLoop) {
   // The commands reached the drives in metres: position moved by the command's integral (within the lag),
   // checked against the drives' own encoder counts converted with the profile's numbers.
   for (Foot f : {Foot::kRight, Foot::kLeft}) {
-    const double x_m = w.d(f, AxisId::kX).PositionCounts() * World::MetresPerCount(Profile().x.drivetrain);
+    const double x_m = w.d(f, Axis::kX).PositionCounts() * World::MetresPerCount(Profile().x.drivetrain);
     EXPECT_NEAR(x_m - tr.x0[int(f)], tr.x_cmd_integral[int(f)], 0.004) << FootName(f);
-    EXPECT_EQ(w.d(f, AxisId::kX).State(), DriveState::kOperationEnabled);
-    EXPECT_EQ(w.d(f, AxisId::kZ).State(), DriveState::kOperationEnabled);
+    EXPECT_EQ(w.d(f, Axis::kX).State(), DriveState::kOperationEnabled);
+    EXPECT_EQ(w.d(f, Axis::kZ).State(), DriveState::kOperationEnabled);
   }
   EXPECT_FALSE(w.disabled_while_running);
   EXPECT_EQ(w.backend->Io().Faults().StopCount(), 0) << w.backend->FaultReport();
@@ -464,14 +464,14 @@ void RunFaultCase(const FaultCase& fc) {
 }
 
 TEST(CanBackendFault, EmcyDuringRun) {
-  RunFaultCase({"emcy", [](World& w) { w.d(Foot::kRight, AxisId::kX).InjectFault(0x8611, 0x21); },
+  RunFaultCase({"emcy", [](World& w) { w.d(Foot::kRight, Axis::kX).InjectFault(0x8611, 0x21); },
                 {FaultCode::kDriveFault}, "right_x: emcy 0x8611 following_error", nullptr, "drive_fault"});
   // (the statusword's Fault comes a frame before the EMCY: the supervisor judges the drive's Fault state first;
   // the fault report names the EMCY)
 }
 
 TEST(CanBackendFault, HeartbeatLost) {
-  RunFaultCase({"heartbeat lost", [](World& w) { w.d(Foot::kLeft, AxisId::kZ).SetHeartbeatEnabled(false); },
+  RunFaultCase({"heartbeat lost", [](World& w) { w.d(Foot::kLeft, Axis::kZ).SetHeartbeatEnabled(false); },
                 {FaultCode::kIoFault}, "left_z: heartbeat_lost"});
 }
 
@@ -574,7 +574,7 @@ TEST(CanBackendFault, DriveTpdoDropped) {
                 [](World& w) {
                   FrameFault drop;
                   drop.kind = FrameFault::Kind::kDrop;
-                  drop.id = canopen::TpdoId(1, w.FindDrive(Foot::kRight, AxisId::kZ).node_id);
+                  drop.id = canopen::TpdoId(1, w.FindDrive(Foot::kRight, Axis::kZ).node_id);
                   w.sim.Bus(0).AddFault(drop);
                 },
                 {FaultCode::kIoFault}, "right_z: pdo_timeout"});
@@ -602,7 +602,7 @@ TEST(CanBackendFault, EstopHeartbeatLost) {
 }
 
 TEST(CanBackendFault, LimitSwitch) {
-  RunFaultCase({"limit switch", [](World& w) { w.d(Foot::kRight, AxisId::kZ).SetDigitalInputs(cia402::kDiNegativeLimit); },
+  RunFaultCase({"limit switch", [](World& w) { w.d(Foot::kRight, Axis::kZ).SetDigitalInputs(cia402::kDiNegativeLimit); },
                 {FaultCode::kLimitSwitch}, "right_z: limit_switch", nullptr, "limit_switch"});
 }
 
@@ -621,13 +621,13 @@ void ExpectStartFails(World& w, const char* want) {
 
 TEST(CanBackendStart, NodeMissing) {
   World w;
-  w.d(Foot::kLeft, AxisId::kX).SetSilent(true);
+  w.d(Foot::kLeft, Axis::kX).SetSilent(true);
   ExpectStartFails(w, "left_x: node_missing");
 }
 
 TEST(CanBackendStart, SdoAbort) {
   World w;
-  w.d(Foot::kRight, AxisId::kZ).InjectSdoAbort(0x1A00, 0, canopen::abort::kPdoLength);
+  w.d(Foot::kRight, Axis::kZ).InjectSdoAbort(0x1A00, 0, canopen::abort::kPdoLength);
   ExpectStartFails(w, "right_z: sdo_abort 0x06040042 pdo_length_exceeded (0x1A00:00)");
 }
 
@@ -722,11 +722,11 @@ TEST(CanBackend, DirectionOffsetLimitsAndSensorAxesMapToTheRigFrame) {
   la.rig_sign[0] = 1, la.rig_sign[1] = -1, la.rig_sign[2] = 1;
   World w(false, L);
   w.drive_wrench = false;
-  w.d(Foot::kLeft, AxisId::kX).SetPositionCounts(0.1 / World::MetresPerCount(Profile().x.drivetrain));
+  w.d(Foot::kLeft, Axis::kX).SetPositionCounts(0.1 / World::MetresPerCount(Profile().x.drivetrain));
   ASSERT_TRUE(w.Start()) << w.error;
   // A wrench on the sensor, in its own axes: rig x = sensor y, rig y = -sensor x.
   w.sim.Ati(Foot::kLeft).SetWrench(ati::Wrench{30.0, -12.0, -400.0, 1.5, -2.5, 0.75});
-  w.d(Foot::kLeft, AxisId::kX).SetDigitalInputs(cia402::kDiNegativeLimit);
+  w.d(Foot::kLeft, Axis::kX).SetDigitalInputs(cia402::kDiNegativeLimit);
   runtime::RigReadings r;
   runtime::RigCommands c;
   c.axis[control::AxisIndex(control::kLeft, control::kAxisX)] = {0.1, true};
@@ -744,9 +744,9 @@ TEST(CanBackend, DirectionOffsetLimitsAndSensorAxesMapToTheRigFrame) {
   EXPECT_NEAR(F.tz_Nm, 0.75, QuantBound(cal, 5));
   // direction -1: +0.1 m/s in the rig is -0.1 m/s at the drive; x_rig = -x_drive + 0.25.
   const double mpc = World::MetresPerCount(Profile().x.drivetrain);
-  EXPECT_NEAR(w.d(Foot::kLeft, AxisId::kX).TargetVelocityCountsPerS() * mpc, -0.1, 1e-6);
+  EXPECT_NEAR(w.d(Foot::kLeft, Axis::kX).TargetVelocityCountsPerS() * mpc, -0.1, 1e-6);
   // (the reading is one SYNC older than the simulated encoder now: 0.1 mm at 0.1 m/s)
-  EXPECT_NEAR(r.foot[1].x.position_m, -w.d(Foot::kLeft, AxisId::kX).PositionCounts() * mpc + 0.25, 2e-4);
+  EXPECT_NEAR(r.foot[1].x.position_m, -w.d(Foot::kLeft, Axis::kX).PositionCounts() * mpc + 0.25, 2e-4);
   EXPECT_NEAR(r.foot[1].x.velocity_mps, 0.1, 0.03);  // following through the drive's 5 ms lag
   // ... and its negative limit switch is the rig's upper one.
   EXPECT_TRUE(r.foot[1].x.limit_max);

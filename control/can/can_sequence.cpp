@@ -164,11 +164,11 @@ void CanRigBackend::EndFailedStartup(double t0, std::string& error) {
 void CanRigBackend::ReportNodesAndTares() {
   report_.nodes = io_->NodeReport();
   for (const auto& n : report_.nodes) Log("  " + n);
-  for (int f = 0; f < 2; ++f) {
+  for (Foot f : kFeet) {
     TareReport t;
-    if (io_->TareWrench(Foot(f), &t.untared)) {
+    if (io_->TareWrench(f, &t.untared)) {
       t.sensor = ati_[f]->name;
-      t.foot = Foot(f);
+      t.foot = f;
       report_.tare.push_back(std::move(t));
     }
   }

@@ -317,7 +317,7 @@ DecodeResult DecodeCandump(const std::vector<CandumpRecord>& records, const Deco
     for (const auto& d : e.drives) {
       DriveTrack t;
       t.L = &d;
-      t.units = d.axis == AxisId::kX ? opt.units_x : opt.units_z;
+      t.units = d.axis == Axis::kX ? opt.units_x : opt.units_z;
       t.latest.drive = d.name;
       t.latest.foot = d.foot;
       t.latest.axis = d.axis;

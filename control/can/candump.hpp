@@ -65,7 +65,7 @@ struct DriveRow {
   double t_s = 0;
   std::string drive;
   Foot foot = Foot::kRight;
-  AxisId axis = AxisId::kX;
+  Axis axis = Axis::kX;
   uint16_t statusword = 0;
   cia402::DriveState state = cia402::DriveState::kNotReadyToSwitchOn;
   double position_m = 0, velocity_mps = 0;

@@ -124,11 +124,11 @@ struct Capture {
     sim.Ati(Foot::kRight).SetWrench(w_right);
     sim.Ati(Foot::kLeft).SetWrench(w_left);
     RigIoCommands c;
-    c.v_drive_mps[0][0] = 0.2;   // right x
-    c.v_drive_mps[1][1] = -0.1;  // left z
+    c.v_drive_mps[{Foot::kRight, Axis::kX}] = 0.2;
+    c.v_drive_mps[{Foot::kLeft, Axis::kZ}] = -0.1;
     rig.SetCommands(c);
     for (int i = 0; i < 200; ++i) step();
-    sim.Drive(Foot::kLeft, AxisId::kZ).InjectFault(0x7121);
+    sim.Drive(Foot::kLeft, Axis::kZ).InjectFault(0x7121);
     for (int i = 0; i < 20; ++i) step();
     text = sim.CandumpCapture();
   }

@@ -98,7 +98,7 @@ RigIo::RigIo(const BusLayout& layout, std::vector<CanBus*> buses, RigIoOptions o
     for (const auto& d : e.drives) {
       cia402::DriveConfig c;
       c.layout = d;
-      c.units = d.axis == AxisId::kX ? options_.units_x : options_.units_z;
+      c.units = d.axis == Axis::kX ? options_.units_x : options_.units_z;
       c.host_node_id = layout_.host_node_id;
       c.host_heartbeat_timeout_s = layout_.host_heartbeat_timeout_s;
       c.cycle_s = e.cycle_s;
@@ -130,9 +130,9 @@ RigIo::RigIo(const BusLayout& layout, std::vector<CanBus*> buses, RigIoOptions o
     if (b->entry->estop.present) inputs_.estop_present = true;
     for (const auto& d : b->drives) {
       const auto& L = d->Config().layout;
-      inputs_.foot[int(L.foot)].axis[int(L.axis)].present = true;
+      inputs_.foot[L.foot].axis[L.axis].present = true;
     }
-    for (size_t k = 0; k < b->sensors.size(); ++k) inputs_.foot[int(b->entry->ati[k].foot)].sensor_present = true;
+    for (size_t k = 0; k < b->sensors.size(); ++k) inputs_.foot[b->entry->ati[k].foot].sensor_present = true;
   }
 }
 
@@ -184,8 +184,8 @@ void RigIo::BeginShutdown(double now_s) {
 void RigIo::Fail(double now_s) {
   phase_ = RigIoPhase::kFailed;
   phase_t_s_ = now_s;
-  for (int f = 0; f < 2; ++f) {
-    for (int a = 0; a < 2; ++a) inputs_.foot[f].axis[a].v_cmd_mps = 0.0;
+  for (FootIo& f : inputs_.foot) {
+    for (AxisIo& a : f.axis) a.v_cmd_mps = 0.0;
   }
   RequestAll(DriveState::kSwitchOnDisabled, now_s);
 }
@@ -435,10 +435,8 @@ void RigIo::ProcessRx(double now_s) {
       break;
     case RigIoPhase::kStopping: {
       bool all_zero = true;
-      for (int f = 0; f < 2; ++f) {
-        for (int a = 0; a < 2; ++a) {
-          all_zero = all_zero && inputs_.foot[f].axis[a].v_cmd_mps == 0.0;
-        }
+      for (const FootIo& f : inputs_.foot) {
+        for (const AxisIo& a : f.axis) all_zero = all_zero && a.v_cmd_mps == 0.0;
       }
       if (all_zero) {
         phase_ = RigIoPhase::kHolding;
@@ -482,9 +480,9 @@ void RigIo::ProcessTx(double now_s) {
   for (auto& b : buses_) {
     for (auto& d : b->drives) {
       const auto& L = d->Config().layout;
-      double& v = inputs_.foot[int(L.foot)].axis[int(L.axis)].v_cmd_mps;
+      double& v = inputs_.foot[L.foot].axis[L.axis].v_cmd_mps;
       if (phase_ == RigIoPhase::kRunning) {
-        v = commands_.v_drive_mps[int(L.foot)][int(L.axis)];
+        v = commands_.v_drive_mps[L.foot][L.axis];
       } else if (phase_ == RigIoPhase::kStopping) {
         const double step = options_.stop_decel_mps2 * (dt > 0 ? dt : 0.0);
         v = std::fabs(v) <= step ? 0.0 : v - std::copysign(step, v);
@@ -504,10 +502,10 @@ void RigIo::Publish(double now_s) {
   for (auto& b : buses_) {
     for (auto& d : b->drives) {
       const auto& L = d->Config().layout;
-      inputs_.foot[int(L.foot)].axis[int(L.axis)].drive = d->Status();
+      inputs_.foot[L.foot].axis[L.axis].drive = d->Status();
     }
     for (size_t k = 0; k < b->sensors.size(); ++k) {
-      inputs_.foot[int(b->entry->ati[k].foot)].force = b->sensors[k]->Reading();
+      inputs_.foot[b->entry->ati[k].foot].force = b->sensors[k]->Reading();
     }
     if (b->entry->estop.present) {
       estop_ok = estop_ok && b->estop_seen && !b->estop_lost && !b->estop_pressed;
@@ -560,7 +558,7 @@ std::vector<uint32_t> RxIdsFor(const BusLayout& layout, size_t bus) {
   return ids;
 }
 
-const cia402::Cia402Drive* RigIo::Drive(Foot f, AxisId a) const {
+const cia402::Cia402Drive* RigIo::Drive(Foot f, Axis a) const {
   for (const auto& b : buses_) {
     for (const auto& d : b->drives) {
       if (d->Config().layout.foot == f && d->Config().layout.axis == a) return d.get();

@@ -84,11 +84,11 @@ struct AxisIo {
 struct FootIo {
   bool sensor_present = false;
   ati::AtiReading force;               // tared wrench in N, N·m, with its status and timestamps
-  AxisIo axis[2];                      // [AxisId]
+  PerAxis<AxisIo> axis;
 };
 
 struct RigIoInputs {
-  FootIo foot[2];                      // [Foot]
+  PerFoot<FootIo> foot;
   bool estop_present = false;
   bool estop_ok = false;               // heartbeat fresh and not pressed
   bool estop_pressed = false;          // the newest E-stop heartbeat says pressed
@@ -98,9 +98,9 @@ struct RigIoInputs {
 };
 
 struct RigIoCommands {
-  // [Foot][AxisId], DRIVE frame: the rig-frame command times the layout's direction (CanRigBackend::Write
-  // converts once, at the edge); RigIo turns m/s into counts/s with the drive units.
-  double v_drive_mps[2][2] = {{0, 0}, {0, 0}};
+  // DRIVE frame: the rig-frame command times the layout's direction (CanRigBackend::Write converts once, at the
+  // edge); RigIo turns m/s into counts/s with the drive units.
+  PerRigAxis<double> v_drive_mps;
 };
 
 // The ids a host must receive on bus `bus` of the layout (for SocketCAN CAN_RAW_FILTER): each drive's SDO
@@ -135,7 +135,7 @@ class RigIo {
   double CycleSeconds() const { return cycle_s_; }
   const BusLayout& Layout() const { return layout_; }
   // The devices (nullptr if the layout has none there): for start-up reports and the backend's unit mapping.
-  const cia402::Cia402Drive* Drive(Foot f, AxisId a) const;
+  const cia402::Cia402Drive* Drive(Foot f, Axis a) const;
   const ati::AtiSensor* Sensor(Foot f) const;
   // The untared mean wrench the tare removed (N, N·m, sensor axes); valid once the tare is done.
   bool TareWrench(Foot f, ati::Wrench* out) const;

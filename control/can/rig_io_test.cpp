@@ -52,7 +52,8 @@ struct World {
     rig = std::make_unique<RigIo>(layout, sim.Buses(), o);
   }
   cia402::SimDrive& d(int i) {
-    return sim.Drive(i < 2 ? Foot::kRight : Foot::kLeft, i % 2 == 0 ? AxisId::kX : AxisId::kZ);
+    const RigAxis a = RigAxisFromOrdinal(std::size_t(i));
+    return sim.Drive(a.foot, a.axis);
   }
   void Step() {
     t += 0.001;
@@ -82,7 +83,7 @@ struct World {
   // Run with a constant command on every axis.
   void RunCommanded(double v, double s) {
     RigIoCommands c;
-    for (auto& f : c.v_drive_mps) f[0] = f[1] = v;
+    for (RigAxis a : kRigAxes) c.v_drive_mps[a] = v;
     rig->SetCommands(c);
     RunUntil([] { return false; }, s);
   }
@@ -123,10 +124,10 @@ TEST(RigIo, FullStartupOfFourDrivesTwoSensorsAndSync) {
       << report[2];
   // Tared: the bias is the sensors' zero offset, and the unloaded wrench reads zero.
   const auto& in = w.rig->Inputs();
-  ASSERT_TRUE(in.foot[0].force.valid);
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(in.foot[0].force.wrench[i], 0.0, 1e-9);
+  ASSERT_TRUE(in.foot[Foot::kRight].force.valid);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(in.foot[Foot::kRight].force.wrench[i], 0.0, 1e-9);
   EXPECT_TRUE(in.estop_ok);
-  EXPECT_TRUE(in.foot[1].axis[1].present);
+  EXPECT_TRUE(in.foot[Foot::kLeft].axis[Axis::kZ].present);
   // The SocketCAN filter list of the right bus: 2 drives x (sdo, hb, emcy, 2 tpdo) + 16 ATI ids + E-stop.
   EXPECT_EQ(w.rig->RxIds(0).size(), 2u * 5u + 16u + 1u);
   std::printf("start-up took %.3f s of bus time\n", w.t);
@@ -139,43 +140,42 @@ TEST(RigIo, TenSecondsAtOneKilohertzFollowSinesAndDecodeWrenches) {
   const double bound = A * om * (tau + delay) + 1e-4;  // first-order lag + transport delay on a sine
   const double t0 = w.t;
   double worst_v = 0, worst_f = 0;
-  double x_cmd[2][2] = {}, x0[2][2];
-  for (int f = 0; f < 2; ++f) {
-    for (int a = 0; a < 2; ++a) x0[f][a] = w.rig->Inputs().foot[f].axis[a].drive.position_m;
-  }
-  uint64_t readings = 0, seq[2] = {w.rig->Inputs().foot[0].force.seq, w.rig->Inputs().foot[1].force.seq};
+  PerRigAxis<double> x_cmd, x0;
+  for (RigAxis a : kRigAxes) x0[a] = w.rig->Inputs().foot[a.foot].axis[a.axis].drive.position_m;
+  uint64_t readings = 0;
+  PerFoot<uint64_t> seq;
+  for (Foot f : kFeet) seq[f] = w.rig->Inputs().foot[f].force.seq;
   const auto wall0 = std::chrono::steady_clock::now();
   for (int k = 0; k < 10000; ++k) {
     const double tk = w.t + 0.001 - t0;
     RigIoCommands c;
-    for (int f = 0; f < 2; ++f) {
-      for (int a = 0; a < 2; ++a) c.v_drive_mps[f][a] = A * std::sin(om * tk + 0.7 * (2 * f + a));
-    }
+    for (RigAxis a : kRigAxes) c.v_drive_mps[a] = A * std::sin(om * tk + 0.7 * double(a.Ordinal()));
     w.rig->SetCommands(c);
-    const ati::Wrench wr[2] = {
+    const PerFoot<ati::Wrench> wr{{{
         {20 * std::sin(3 * tk), -10 * std::cos(2 * tk), 600 + 300 * std::sin(2 * kPi * 1.3 * tk), 2 * std::sin(tk),
          -3 * std::sin(5 * tk), 0.5 * std::cos(tk)},
-        {-15 * std::sin(2 * tk), 5.0, 450 + 350 * std::cos(2 * kPi * 0.9 * tk), -1.0, 1.5 * std::cos(tk), 0.0}};
-    w.ati_r.SetWrench(wr[0]);
-    w.ati_l.SetWrench(wr[1]);
+        {-15 * std::sin(2 * tk), 5.0, 450 + 350 * std::cos(2 * kPi * 0.9 * tk), -1.0, 1.5 * std::cos(tk), 0.0}}}};
+    w.ati_r.SetWrench(wr[Foot::kRight]);
+    w.ati_l.SetWrench(wr[Foot::kLeft]);
     w.Step();
     const auto& in = w.rig->Inputs();
-    for (int f = 0; f < 2; ++f) {
-      for (int a = 0; a < 2; ++a) {
-        x_cmd[f][a] += in.foot[f].axis[a].v_cmd_mps * 0.001;
-        if (tk > 0.1) {
-          // the velocity the drive shows now answers the command of ~2.5 ms ago through the lag
-          worst_v = std::fmax(worst_v, std::fabs(in.foot[f].axis[a].drive.velocity_from_position_mps -
-                                                 A * std::sin(om * (tk - 0.0025) + 0.7 * (2 * f + a))));
-        }
+    for (RigAxis a : kRigAxes) {
+      const AxisIo& io = in.foot[a.foot].axis[a.axis];
+      x_cmd[a] += io.v_cmd_mps * 0.001;
+      if (tk > 0.1) {
+        // the velocity the drive shows now answers the command of ~2.5 ms ago through the lag
+        worst_v = std::fmax(worst_v, std::fabs(io.drive.velocity_from_position_mps -
+                                               A * std::sin(om * (tk - 0.0025) + 0.7 * double(a.Ordinal()))));
       }
+    }
+    for (Foot f : kFeet) {
       if (in.foot[f].force.seq != seq[f]) {
         seq[f] = in.foot[f].force.seq;
         ++readings;
-        const ati::Calibration& cal = f == 0 ? w.ati_r.Config().cal : w.ati_l.Config().cal;
+        const ati::Calibration& cal = f == Foot::kRight ? w.ati_r.Config().cal : w.ati_l.Config().cal;
         for (int i = 0; i < 6; ++i) {
           const double err = std::fabs(in.foot[f].force.wrench[i] - wr[f][i]);
-          EXPECT_LE(err, QuantBound(cal, i)) << "foot " << f << " axis " << i << " at " << tk;
+          EXPECT_LE(err, QuantBound(cal, i)) << "foot " << FootName(f) << " axis " << i << " at " << tk;
           worst_f = std::fmax(worst_f, err / QuantBound(cal, i));
         }
       }
@@ -187,12 +187,10 @@ TEST(RigIo, TenSecondsAtOneKilohertzFollowSinesAndDecodeWrenches) {
   EXPECT_LT(worst_v, bound);
   // Both sensors polled every 2nd cycle: 2 x 5000 readings in 10 s.
   EXPECT_EQ(readings, 10000u);
-  for (int f = 0; f < 2; ++f) {
-    for (int a = 0; a < 2; ++a) {
-      const double moved = w.rig->Inputs().foot[f].axis[a].drive.position_m - x0[f][a];
-      // Position follows the integral of the command within the lag (A (tau + delay) at most).
-      EXPECT_NEAR(moved, x_cmd[f][a], A * (tau + delay) + 1e-4) << f << a;
-    }
+  for (RigAxis a : kRigAxes) {
+    const double moved = w.rig->Inputs().foot[a.foot].axis[a.axis].drive.position_m - x0[a];
+    // Position follows the integral of the command within the lag (A (tau + delay) at most).
+    EXPECT_NEAR(moved, x_cmd[a], A * (tau + delay) + 1e-4) << RigAxisName(a);
   }
   std::printf("10 s of 1 kHz cycles: %.3f s wall, worst |v - v_cmd| %.5f m/s (bound %.5f), worst wrench error "
               "%.2f of the quantisation bound\n",

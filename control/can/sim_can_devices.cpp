@@ -18,7 +18,7 @@ SimCanDevices::SimCanDevices(const BusLayout& layout, uint32_t serial_base) : la
       c.serial = serial_base + uint32_t(d.node_id);
       c.device_name = "SimDrive " + std::to_string(d.node_id);
       drives_.push_back(std::make_unique<cia402::SimDrive>(c));
-      drive_key_.push_back({int(d.foot), int(d.axis)});
+      drive_key_.push_back({d.foot, d.axis});
       bus->Attach(drives_.back().get());
     }
     for (const auto& a : e.ati) {
@@ -28,7 +28,7 @@ SimCanDevices::SimCanDevices(const BusLayout& layout, uint32_t serial_base) : la
       const int16_t off[6] = {int16_t(a.foot == Foot::kRight ? 120 : -60), -80, 300, -15, 44, -210};
       std::memcpy(c.sg_offset, off, sizeof off);
       atis_.push_back(std::make_unique<ati::SimAti>(c));
-      ati_foot_.push_back(int(a.foot));
+      ati_foot_.push_back(a.foot);
       bus->Attach(atis_.back().get());
     }
     if (e.estop.present) {
@@ -45,16 +45,16 @@ std::vector<CanBus*> SimCanDevices::Buses() {
   return out;
 }
 
-cia402::SimDrive& SimCanDevices::Drive(Foot f, AxisId a) {
+cia402::SimDrive& SimCanDevices::Drive(Foot f, Axis a) {
   for (size_t i = 0; i < drives_.size(); ++i) {
-    if (drive_key_[i] == std::make_pair(int(f), int(a))) return *drives_[i];
+    if (drive_key_[i] == RigAxis{f, a}) return *drives_[i];
   }
   throw std::out_of_range(std::string("SimCanDevices: no drive for foot ") + FootName(f) + " axis " + AxisName(a));
 }
 
 ati::SimAti& SimCanDevices::Ati(Foot f) {
   for (size_t i = 0; i < atis_.size(); ++i) {
-    if (ati_foot_[i] == int(f)) return *atis_[i];
+    if (ati_foot_[i] == f) return *atis_[i];
   }
   throw std::out_of_range(std::string("SimCanDevices: no ATI sensor for foot ") + FootName(f));
 }

@@ -31,7 +31,7 @@ class SimCanDevices {
   std::vector<CanBus*> Buses();
   MemoryBus& Bus(size_t i) { return *buses_[i]; }
   size_t NumBuses() const { return buses_.size(); }
-  cia402::SimDrive& Drive(Foot f, AxisId a);          // throws std::out_of_range if the layout has none
+  cia402::SimDrive& Drive(Foot f, Axis a);          // throws std::out_of_range if the layout has none
   ati::SimAti& Ati(Foot f);
   SimEstop* Estop() { return estop_.get(); }
   std::vector<cia402::SimDrive*> Drives();
@@ -45,9 +45,9 @@ class SimCanDevices {
   BusLayout layout_;
   std::vector<std::unique_ptr<MemoryBus>> buses_;
   std::vector<std::unique_ptr<cia402::SimDrive>> drives_;
-  std::vector<std::pair<int, int>> drive_key_;        // (foot, axis)
+  std::vector<RigAxis> drive_key_;
   std::vector<std::unique_ptr<ati::SimAti>> atis_;
-  std::vector<int> ati_foot_;
+  std::vector<Foot> ati_foot_;
   std::unique_ptr<SimEstop> estop_;
 };
 

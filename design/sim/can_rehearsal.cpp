@@ -13,14 +13,14 @@ namespace forcebot::sim {
 // One axis: the simulated drive, its layout entry and the drivetrain's metres per encoder count.
 struct CanRehearsal::AxisLink {
   can::cia402::SimDrive* drive = nullptr;
-  int foot = 0, axis = 0;
+  RigAxis axis;
   double direction = 1, offset_m = 0, m_per_count = 1;
 };
 
 struct CanRehearsal::SensorLink {
   can::ati::SimAti* sensor = nullptr;
   const can::AtiLayout* layout = nullptr;
-  int foot = 0;
+  Foot foot = Foot::kRight;
 };
 
 CanRehearsal::CanRehearsal(const profile::RigProfile& profile, const can::BusLayout& layout, SimRig& plant,
@@ -32,18 +32,17 @@ CanRehearsal::CanRehearsal(const profile::RigProfile& profile, const can::BusLay
   backend_ = std::make_unique<can::CanRigBackend>(layout_, devices_->Buses(), clock_.get(), bo);
   for (const auto& bus : layout_.buses) {
     for (const auto& d : bus.drives) {
-      const can::cia402::DriveUnits& u = d.axis == can::AxisId::kX ? bo.io.units_x : bo.io.units_z;
+      const can::cia402::DriveUnits& u = d.axis == Axis::kX ? bo.io.units_x : bo.io.units_z;
       AxisLink l;
       l.drive = &devices_->Drive(d.foot, d.axis);
-      l.foot = int(d.foot);
-      l.axis = int(d.axis);
+      l.axis = {d.foot, d.axis};
       l.direction = d.direction;
       l.offset_m = d.position_offset_m;
       l.m_per_count = u.MetresPerCount();
       l.drive->FollowPlant(true);
       axes_.push_back(l);
     }
-    for (const auto& a : bus.ati) sensors_.push_back({&devices_->Ati(a.foot), &a, int(a.foot)});
+    for (const auto& a : bus.ati) sensors_.push_back({&devices_->Ati(a.foot), &a, a.foot});
   }
   clock_->after_step = [this](double) { PlantStep(); };
 }
@@ -83,7 +82,7 @@ void CanRehearsal::PlantStep() noexcept {
   // v_rig = direction * commanded counts/s * m/count; the drives hold (enabled) whatever their CiA 402 state says:
   // a drive that is not enabled commands 0.
   for (const AxisLink& l : axes_) {
-    runtime::AxisCommand& c = plant_commands_.axis[2 * l.foot + l.axis];
+    runtime::AxisCommand& c = plant_commands_.axis[l.axis.Ordinal()];
     c.velocity_mps = l.direction * l.drive->CommandedVelocityCountsPerS() * l.m_per_count;
     c.enable = true;
   }
@@ -99,8 +98,8 @@ void CanRehearsal::PlantStep() noexcept {
 
 void CanRehearsal::FeedDevices(bool user_on) noexcept {
   for (const AxisLink& l : axes_) {
-    const runtime::FootReading& fr = plant_readings_.foot[l.foot];
-    const runtime::AxisReading& a = l.axis == 0 ? fr.x : fr.z;
+    const runtime::FootReading& fr = plant_readings_.foot[Index(l.axis.foot)];
+    const runtime::AxisReading& a = l.axis.axis == Axis::kX ? fr.x : fr.z;
     const double x_drive_m = (a.position_m - l.offset_m) / l.direction;
     const double v_drive_mps = a.velocity_mps / l.direction;
     l.drive->SetFeedback(x_drive_m / l.m_per_count, v_drive_mps / l.m_per_count);
@@ -111,7 +110,7 @@ void CanRehearsal::FeedDevices(bool user_on) noexcept {
     l.drive->SetDigitalInputs((neg ? 1u : 0u) | (pos ? 2u : 0u));
   }
   for (const SensorLink& s : sensors_) {
-    const runtime::ForceReading& f = plant_readings_.foot[s.foot].force;
+    const runtime::ForceReading& f = plant_readings_.foot[Index(s.foot)].force;
     double rig[6] = {0, 0, 0, 0, 0, 0};
     if (user_on && f.valid) {
       rig[0] = f.fx_N, rig[1] = f.fy_N, rig[2] = f.fz_N;

@@ -86,8 +86,8 @@ int RunPlan(const CanFlags& f) {
 }
 
 // "right=0x11,left=0x12" -> {right: 0x11, left: 0x12}.
-std::map<can::Foot, int> ParseAtiBase(const std::string& text) {
-  std::map<can::Foot, int> out;
+std::map<Foot, int> ParseAtiBase(const std::string& text) {
+  std::map<Foot, int> out;
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ',');) {
     const auto eq = item.find('=');
@@ -106,7 +106,7 @@ std::map<can::Foot, int> ParseAtiBase(const std::string& text) {
     if (value.empty() || used != value.size() || id < 0 || id > 0x7F) {
       throw InputError("--ati-base: '" + item + "': the base id must be an integer 0..0x7F (decimal or 0x hex)");
     }
-    const can::Foot ft = foot == "right" ? can::Foot::kRight : can::Foot::kLeft;
+    const Foot ft = foot == "right" ? Foot::kRight : Foot::kLeft;
     if (out.count(ft)) throw InputError("--ati-base: foot " + foot + " given twice");
     out[ft] = int(id);
   }
@@ -153,10 +153,10 @@ int RunDecode(const CanFlags& f) {
   }
   for (const auto& input : {f.log, f.profile}) out.AddInput(input);
   out.Commit();
-  std::size_t per_foot[2] = {0, 0};
-  for (const auto& row : r.forces) ++per_foot[int(row.foot)];
+  PerFoot<std::size_t> per_foot;
+  for (const auto& row : r.forces) ++per_foot[row.foot];
   std::cout << "forcebot can decode: " << f.log << ": " << records.size() << " frames\n"
-            << "  force rows: " << per_foot[0] << " right, " << per_foot[1] << " left ("
+            << "  force rows: " << per_foot[Foot::kRight] << " right, " << per_foot[Foot::kLeft] << " left ("
             << (f.tare_seconds > 0 ? "tared over the first " + std::to_string(f.tare_seconds) + " s" : "untared")
             << ", sensor axes)\n"
             << "  drive rows: " << r.drives.size() << "\n";
