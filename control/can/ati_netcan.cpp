@@ -284,7 +284,6 @@ void AtiSensor::BeginStartup(double now_s) {
   got_ = 0;
   query_pending_ = true;
   await_ = Await::kNone;
-  first_poll_t_s_ = -1.0;
   reading_ = AtiReading{};
 }
 
@@ -347,16 +346,6 @@ void AtiSensor::Process(double now_s, CanBus& bus) {
     }
     return;
   }
-  if (state_ == AtiState::kReady && first_poll_t_s_ >= 0.0) {
-    // Staleness: the newest complete reading (or the first poll) is too old.
-    const double last = reading_.valid ? reading_.t_s : first_poll_t_s_;
-    if (now_s - last > config_.stale_after_s) {
-      if (faults_ && !faults_->Has(FaultCode::kAtiTimeout, config_.name.c_str())) {
-        faults_->Raise(FaultCode::kAtiTimeout, config_.name.c_str(), now_s, uint32_t((now_s - last) * 1e6));
-      }
-      reading_.valid = false;
-    }
-  }
 }
 
 void AtiSensor::Poll(double now_s, CanBus& bus) {
@@ -371,7 +360,6 @@ void AtiSensor::Poll(double now_s, CanBus& bus) {
     return;
   }
   ++requests_;
-  if (first_poll_t_s_ < 0.0) first_poll_t_s_ = now_s;
   request_t_s_ = now_s;
   await_ = Await::kA;
 }
@@ -462,15 +450,7 @@ void AtiSensor::OnSgB(const CanFrame& f) {
   reading_.request_t_s = request_t_s_;
   ++reading_.seq;
   reading_.valid = true;
-  if (faults_) {
-    RaiseStatusFaults(pend_status_, me, f.t_s, *faults_);
-    const double m = config_.max_force_N;
-    const Wrench& w = reading_.wrench;
-    if (std::fabs(w.fx_N) > m || std::fabs(w.fy_N) > m || std::fabs(w.fz_N) > m) {
-      faults_->Raise(FaultCode::kAtiForceOutOfRange, me, f.t_s,
-                     uint32_t(std::fmax(std::fabs(w.fx_N), std::fmax(std::fabs(w.fy_N), std::fabs(w.fz_N)))));
-    }
-  }
+  if (faults_) RaiseStatusFaults(pend_status_, me, f.t_s, *faults_);
 }
 
 void AtiSensor::BeginTare(int samples) {

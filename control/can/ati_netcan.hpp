@@ -1,5 +1,5 @@
 // ATI NETCANOEM force/torque sensor protocol (host side): frame codec, units, status bits, and the
-// AtiSensor state machine (start-up queries, cyclic READ_SG polling, tare, timeouts, reply pairing).
+// AtiSensor state machine (start-up queries, cyclic READ_SG polling, tare, start-up timeouts, reply pairing).
 //
 // Protocol (ATI manual 9610-05-1030 "Net CAN OEM"; the manual itself was not findable with the search
 // tool, so the layout below is taken from two independent public drivers that cite it, and the rest
@@ -133,8 +133,6 @@ struct AtiConfig {
   double query_timeout_s = 0.02;    // start-up: each query's complete reply within this
   int query_retries = 2;            // start-up: resend a query this many times before giving up
   double late_after_s = 0.001;      // cyclic: a READ_SG reply half later than this after its request is late
-  double stale_after_s = 0.005;     // cyclic: no complete reading for this long -> ati_timeout
-  double max_force_N = 2000.0;      // |fx|, |fy|, |fz| above this -> ati_force_out_of_range
 };
 
 struct AtiReading {
@@ -158,7 +156,8 @@ class AtiSensor {
   void BeginStartup(double now_s);
   // Give it every received frame; true if the frame belongs to this sensor (id base_id << 4 | op).
   bool OnFrame(const CanFrame& frame);
-  // Start-up queries and their timeouts; cyclic staleness check. Call every cycle.
+  // Start-up queries and their timeouts. Call every cycle. (A reading's age and range are the supervisor's to
+  // judge: the reading carries its receive stamp, t_s.)
   void Process(double now_s, CanBus& bus);
   // Cyclic: send READ_SG (first flags a previous request that never completed). Only in kReady.
   void Poll(double now_s, CanBus& bus);
@@ -199,7 +198,6 @@ class AtiSensor {
   double request_t_s_ = 0.0;
   uint16_t pend_status_ = 0;
   int16_t pend_sg_[6] = {};
-  double first_poll_t_s_ = -1.0;
   uint64_t requests_ = 0;
   AtiReading reading_;
   double bias_[6] = {};

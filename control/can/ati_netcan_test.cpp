@@ -252,23 +252,24 @@ TEST(AtiSensor, LateReplyIsNamed) {
   EXPECT_TRUE(r.faults.Has(FaultCode::kAtiLateReply, "right_ft")) << r.faults.Summary();
   // The delayed reply also leaves its request unanswered at the next poll (a warning); no timeout.
   EXPECT_TRUE(r.faults.Has(FaultCode::kAtiReplyMissed));
-  EXPECT_FALSE(r.faults.Has(FaultCode::kAtiTimeout));
   EXPECT_EQ(r.faults.size, 2) << r.faults.Summary();
 }
 
-TEST(AtiSensor, MissingHalvesTimeOut) {
+// The sensor reports; it does not judge a reading's age (the supervisor does, from the reading's stamp).
+TEST(AtiSensor, MissingHalvesAreNamedAndTheLastReadingShowsItsAge) {
   Rig r(DemoConfig());
   r.RunUntilReady();
   r.Cycle();
   r.Cycle();
   ASSERT_TRUE(r.host.Reading().valid);
+  const double last_t_s = r.host.Reading().t_s;
+  const uint64_t last_seq = r.host.Reading().seq;
   r.sim.DropSecondHalf(1000);
-  for (int i = 0; i < 4; ++i) r.Cycle();
+  for (int i = 0; i < 7; ++i) r.Cycle();
   EXPECT_TRUE(r.faults.Has(FaultCode::kAtiReplyMissed));
-  EXPECT_FALSE(r.faults.Has(FaultCode::kAtiTimeout));  // 4 ms without a reading: not yet stale (5 ms)
-  for (int i = 0; i < 3; ++i) r.Cycle();
-  EXPECT_TRUE(r.faults.Has(FaultCode::kAtiTimeout, "right_ft")) << r.faults.Summary();
-  EXPECT_FALSE(r.host.Reading().valid);
+  // No new reading for 7 ms: the last one keeps its stamp and sequence number, so its age is plain to the judge.
+  EXPECT_EQ(r.host.Reading().seq, last_seq);
+  EXPECT_EQ(r.host.Reading().t_s, last_t_s);
   // A first half after a first half: the pairing also reports it.
   EXPECT_TRUE(r.faults.Has(FaultCode::kAtiOutOfOrder) || r.faults.Has(FaultCode::kAtiReplyMissed));
 }

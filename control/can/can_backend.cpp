@@ -29,9 +29,7 @@ CanBackendOptions BackendOptionsFromProfile(const profile::RigProfile& p, bool d
   o.io.units_z = units(p.z.drivetrain);
   o.io.dry_run = dry_run;
   o.io.sensor_timeout_s = p.safety.sensor_timeout_s;
-  o.io.sensor_max_force_N = p.safety.sensor_max_force_N;
   o.io.stop_decel_mps2 = p.safety.stop_decel_mps2;
-  o.io.supervisor_stops = true;
   o.io.tare_max_force_N = 250.0;
   o.estop_period_s = p.safety.estop_heartbeat_period_s;
   o.estop_missed_periods = p.safety.estop_missed_periods;
@@ -110,20 +108,10 @@ CanRigBackend::~CanRigBackend() = default;
 
 namespace {
 
-// What the supervisor judges from the readings themselves (the E-stop, limit switches, the drive's Fault state,
-// each sensor's status bits, staleness and range): the I/O layer records these, its health does not repeat them.
-bool JudgedBySupervisor(FaultCode c) {
-  switch (c) {
-    case FaultCode::kEstopPressed:
-    case FaultCode::kEstopHeartbeatLost:
-    case FaultCode::kLimitSwitch:
-    case FaultCode::kAtiTimeout:
-    case FaultCode::kAtiForceOutOfRange:
-      return true;
-    default:
-      return ati::IsStatusBitFault(c);
-  }
-}
+// A sensor's status bits reach the supervisor as the reading's own health (ati::StatusHealth): the I/O's health
+// does not repeat them. (Limit switches, sensor age and range and the E-stop while running are not recorded by the
+// I/O layer at all: the supervisor judges them from the readings.)
+bool JudgedBySupervisor(FaultCode c) { return ati::IsStatusBitFault(c); }
 
 }  // namespace
 

@@ -17,8 +17,8 @@
 //   time      every stamp in loop time: t_loop = t_bus - (bus time of this cycle - loop time of this cycle), so
 //             ages are the bus clock's (SocketCAN: kernel receive stamps on CLOCK_MONOTONIC)
 //   io        the I/O's health (control/common/health.hpp): a fault with cause = the can::FaultCode of the first
-//             stop fault that the supervisor does not judge itself from the readings (E-stop, limit switches,
-//             sensor status bits, staleness and range are the supervisor's), cause_name = its description
+//             stop fault the I/O recorded (bus off, node lost, SDO failure, PDO timeout, EMCY, ...; sensor status
+//             bits come as the sensor's health instead), cause_name = its description
 //             ("right_x: emcy 0x8611 following_error, ..."), in the backend's own buffer, which lives as long as
 //             the backend (a drive's Fault statusword is named by its EMCY once that arrives).
 //   sensor    each reading's health from its status bits (ati::StatusHealth): warning bits are warnings, fault
@@ -28,8 +28,9 @@
 // Force-to-command latency: for each new force reading (per foot), from the receive stamp of its last frame to the
 // send time (BusClock::Now) of the RPDOs that carry the command computed from it, in a preallocated histogram
 // (ForceToCommandLatency).
-// A run-time fault does not disable anything: RigIo only reports it (RigIoOptions::supervisor_stops), the
-// supervisor ramps every axis to 0 and holds with the drives enabled (Z never drops). Disabling is Stop()'s job.
+// A run-time fault does not disable anything: RigIo only reports it, the supervisor ramps every axis to 0 and
+// holds with the drives enabled (Z never drops). Disabling is Stop()'s job: the shutdown sequence, after the
+// supervisor's safe stop (RigIo::RequestShutdown).
 #pragma once
 
 #include <atomic>
@@ -64,8 +65,8 @@ struct CanBackendOptions {
 };
 
 // From the profile: the drivetrain units of axes.x / axes.z (encoder_counts_per_rev, gear_ratio,
-// travel_per_rev_m), safety.{sensor_timeout_s, sensor_max_force_N, stop_decel_mps2, max_actuator_speed_mps,
-// estop_heartbeat_period_s, estop_missed_periods}; supervisor_stops on; the tare refuses > 250 N per sensor
+// travel_per_rev_m), safety.{sensor_timeout_s, stop_decel_mps2, estop_heartbeat_period_s,
+// estop_missed_periods}; the tare refuses > 250 N per sensor
 // (a setting: below a standing adult's share per foot, above a platform's own weight and a sensor's zero offset).
 CanBackendOptions BackendOptionsFromProfile(const profile::RigProfile& profile, bool dry_run);
 

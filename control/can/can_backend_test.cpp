@@ -415,7 +415,8 @@ struct FaultCase {
   const char* name;
   std::function<void(World&)> inject;
   std::vector<FaultCode> supervisor;  // acceptable first faults of the supervisor
-  const char* reason;                 // in the backend's fault report (the device layer named it)
+  const char* reason;                 // in the backend's fault report (the device layer named it); nullptr: the
+                                      // supervisor judged the readings themselves, the I/O recorded no stop fault
   const char* also = nullptr;         // and this in its fault report
   const char* cause = nullptr;        // in the supervisor's named cause (nullptr: the reason; an I/O fault's cause
                                       // is the backend's description of it)
@@ -445,6 +446,7 @@ void RunFaultCase(const FaultCase& fc) {
   EXPECT_TRUE(known) << "supervisor fault " << control::FaultName(tr.fault);
   EXPECT_EQ(tr.stop_cause, control::StopCause::kFault);
   const char* cause = fc.cause ? fc.cause : fc.reason;
+  ASSERT_NE(cause, nullptr);
   EXPECT_NE(tr.cause_name.find(cause), std::string::npos) << "want '" << cause << "' in '" << tr.cause_name << "'";
   EXPECT_GE(tr.stopping_t_s, tr.fault_t_s);
   EXPECT_GT(tr.held_t_s, tr.stopping_t_s);
@@ -454,9 +456,13 @@ void RunFaultCase(const FaultCase& fc) {
   EXPECT_EQ(tr.max_cmd_after_held_mps, 0.0);
   EXPECT_LT(tr.max_z_drift_held_m, 0.01) << "Z held";
   EXPECT_FALSE(w.disabled_while_running) << "a drive was disabled under load";
-  // The reason, named by the backend.
+  // The reason, named by the backend (or, for what the supervisor judges from the readings, no I/O stop fault).
   const std::string report = w.backend->FaultReport();
-  EXPECT_NE(report.find(fc.reason), std::string::npos) << "want '" << fc.reason << "' in:\n" << report;
+  if (fc.reason) {
+    EXPECT_NE(report.find(fc.reason), std::string::npos) << "want '" << fc.reason << "' in:\n" << report;
+  } else {
+    EXPECT_EQ(report, "") << "the I/O layer judged what the supervisor judges";
+  }
   if (fc.also) {
     EXPECT_NE(report.find(fc.also), std::string::npos) << "want '" << fc.also << "' in:\n" << report;
   }
@@ -566,7 +572,7 @@ TEST(CanBackendFault, AtiRepliesOutOfOrder) {
 
 TEST(CanBackendFault, AtiSilent) {
   RunFaultCase({"ati silent", [](World& w) { w.sim.Ati(Foot::kLeft).SetSilent(true); },
-                {FaultCode::kSensorStale}, "left_ft: ati_timeout", nullptr, "sensor_stale"});
+                {FaultCode::kSensorStale}, nullptr, nullptr, "sensor_stale"});
 }
 
 TEST(CanBackendFault, DriveTpdoDropped) {
@@ -593,17 +599,28 @@ TEST(CanBackendFault, BusOffForGood) {
 
 TEST(CanBackendFault, EstopPressed) {
   RunFaultCase({"estop pressed", [](World& w) { w.sim.Estop()->SetPressed(true); },
-                {FaultCode::kEstopPressed}, "estop: estop_pressed", nullptr, "estop_pressed"});
+                {FaultCode::kEstopPressed}, nullptr, nullptr, "estop_pressed"});
 }
 
 TEST(CanBackendFault, EstopHeartbeatLost) {
   RunFaultCase({"estop silent", [](World& w) { w.sim.Estop()->SetSilent(true); },
-                {FaultCode::kEstopHeartbeatLost}, "estop: estop_heartbeat_lost", nullptr, "estop_heartbeat_lost"});
+                {FaultCode::kEstopHeartbeatLost}, nullptr, nullptr, "estop_heartbeat_lost"});
 }
 
 TEST(CanBackendFault, LimitSwitch) {
   RunFaultCase({"limit switch", [](World& w) { w.d(Foot::kRight, Axis::kZ).SetDigitalInputs(cia402::kDiNegativeLimit); },
-                {FaultCode::kLimitSwitch}, "right_z: limit_switch", nullptr, "limit_switch"});
+                {FaultCode::kLimitSwitch}, nullptr, nullptr, "limit_switch"});
+}
+
+TEST(CanBackendFault, ForceOutOfRange) {
+  // Beyond the profile's safety.sensor_max_force_N in rig z: the sensor reports it as read, the supervisor stops.
+  RunFaultCase({"force out of range",
+                [](World& w) {
+                  w.drive_wrench = false;  // the right platform now reads a load beyond the range, as read
+                  const double w_rig[6] = {0, 0, -1.25 * Profile().safety.sensor_max_force_N, 0, 0, 0};
+                  w.SetRigWrench(Foot::kRight, w_rig);
+                },
+                {FaultCode::kSensorOutOfRange}, nullptr, nullptr, "sensor_out_of_range"});
 }
 
 // ---- start-up failures: Start() false with the reason, nothing ever enabled ----

@@ -137,7 +137,7 @@ void CanRigBackend::RunStartupSequence(double t0) {
     if (aborted || now_s_ - t0 > options_.start_timeout_s) {
       failed_in_ = p;
       aborted_ = aborted;
-      io_->RequestStop(now_s_);
+      io_->RequestShutdown(now_s_);
       return;
     }
   }
@@ -219,7 +219,7 @@ void CanRigBackend::Stop() {
   }
   Log("stop: decelerate, hold, disable in order");
   const double t0 = now_s_;
-  io_->RequestStop(now_s_);
+  io_->RequestShutdown(now_s_);
   while (io_->Phase() != RigIoPhase::kStopped && io_->Phase() != RigIoPhase::kFailed &&
          now_s_ - t0 <= options_.stop_timeout_s) {
     TickAndProcess();

@@ -348,9 +348,6 @@ void Cia402Drive::StepStateMachine(double now_s) {
       Raise(FaultCode::kDriveLeftOperation, status_.statusword);
     }
   }
-  if (supervise_ && (status_.limit_negative || status_.limit_positive)) {
-    Raise(FaultCode::kLimitSwitch, status_.digital_inputs);
-  }
   // PDO supervision: the statusword TPDO must come every `every_cycles` SYNCs.
   if (status_.valid && !pdo_timeout_raised_) {
     const PdoLayout* p = config_.layout.TpdoWith(0x6041);

@@ -3,7 +3,7 @@
 // start-up (mode 9 = cyclic synchronous velocity, PDO maps, heartbeat producer 0x1017 and consumer 0x1016,
 // abort-connection option 0x6007, quick-stop option 0x605A, interpolation period 0x60C2), starts it (NMT),
 // walks the drive state machine to the requested state, and exchanges PDOs every cycle while supervising it
-// (statusword, TPDO timeouts, heartbeat, EMCY, limit switches).
+// (statusword, TPDO timeouts, heartbeat, EMCY; the limit switches are reported in DriveStatus, the supervisor judges them).
 //
 // Drive state from the statusword (bits 6 5 3 2 1 0 = SOD QS F OE SO RTSO):
 //   xxxx xxxx x0xx 0000  Not ready to switch on      xxxx xxxx x1xx 0000  Switch on disabled
@@ -141,7 +141,7 @@ class Cia402Drive {
   void WriteCyclic(uint64_t cycle, CanBus& bus);
   // Called when the host sent a SYNC (counts SYNCs for the TPDO timeout).
   void OnSyncSent() { ++syncs_; }
-  // Turn run-time supervision (left operation, limit switches) on once enabled.
+  // Turn run-time supervision (the drive left Operation enabled without being told) on once enabled.
   void Supervise(bool on) { supervise_ = on; }
 
   DrivePhase Phase() const { return phase_; }

@@ -243,15 +243,16 @@ TEST(Cia402Drive, PdoTimeoutWhenTheDriveFallsSilent) {
   EXPECT_FALSE(L.faults.Has(FaultCode::kHeartbeatLost));  // not yet: 0.25 s
 }
 
-TEST(Cia402Drive, LimitSwitchIsNamed) {
+// The drive reports its limit switches (0x60FD); the supervisor judges them (no I/O fault here).
+TEST(Cia402Drive, LimitSwitchIsReportedNotJudged) {
   Loop L;
   ASSERT_TRUE(L.BringUp());
   L.sim.SetDigitalInputs(kDiPositiveLimit);
   for (int i = 0; i < 12; ++i) L.Cycle();  // digital inputs come every 10th SYNC
   EXPECT_TRUE(L.host.Status().limit_positive);
-  const FaultEntry* e = L.faults.Find(FaultCode::kLimitSwitch);
-  ASSERT_NE(e, nullptr);
-  EXPECT_EQ(e->detail, kDiPositiveLimit);
+  EXPECT_FALSE(L.host.Status().limit_negative);
+  EXPECT_EQ(L.host.Status().digital_inputs, kDiPositiveLimit);
+  EXPECT_EQ(L.faults.size, 0) << L.faults.Summary();
 }
 
 TEST(Cia402Drive, HostHeartbeatLossMakesTheDriveQuickStop) {

@@ -1,5 +1,7 @@
 // Named fault reasons raised by the CAN protocol layer (bus, CANopen/CiA 402 drives, ATI sensors, E-stop),
-// collected in a fixed-size, allocation-free RigIoFaults record that the safety supervisor consumes.
+// collected in a fixed-size, allocation-free RigIoFaults record; the backend reports them to the safety supervisor
+// as the I/O's health. What the supervisor judges from the readings themselves (limit switches, sensor staleness
+// and range, the E-stop while running) is not recorded here: the devices report it, the supervisor decides.
 // Rate: raised from the 1 kHz Process() calls; read by the supervisor every cycle.
 // A fault is sticky (it stays in the record until Clear()); repeats of the same (code, source) bump a count.
 // Severity kStop means "the rig must make a safe stop"; kWarn is logged, the rig keeps running.
@@ -36,7 +38,6 @@ enum class FaultCode : uint8_t {
   kDriveQuickStop,        // the drive is in Quick stop active without being told
   kDriveEnableTimeout,    // the drive did not reach the requested state in time (detail: statusword)
   kDriveModeMismatch,     // 0x6061 mode display is not cyclic synchronous velocity (detail: mode)
-  kLimitSwitch,           // a limit switch input is active (detail: 0x60FD value)
   // ATI NETCANOEM sensor (one per status bit, then protocol faults)
   kAtiWatchdogReset,      // status bit 0 (warn)
   kAtiDacAdcTooHigh,      // status bit 1
@@ -56,11 +57,10 @@ enum class FaultCode : uint8_t {
   kAtiBadUnits,           // unknown force/torque unit code (detail: force << 8 | torque)
   kAtiCalibrationMismatch,// the active-calibration echo differs from the request (detail: echoed index)
   kAtiReplyMissed,        // a READ_SG reply did not arrive before the next poll (warn)
-  kAtiTimeout,            // no complete reading for longer than the sensor timeout
   kAtiLateReply,          // a reply arrived after its deadline (it is discarded)
   kAtiOutOfOrder,         // reply halves out of order or unpaired (the reading is discarded)
-  kAtiForceOutOfRange,    // |F| beyond the sensor's range
-  // E-stop receiver
+  // E-stop receiver: start-up only (the sequencer does not enable with the E-stop pressed or silent); while the
+  // rig runs the supervisor judges the E-stop from the readings (pressed, heartbeat time)
   kEstopHeartbeatLost,    // the E-stop receiver's heartbeat frame stopped
   kEstopPressed,          // the E-stop heartbeat reports the button pressed
   // sequencing

@@ -118,8 +118,6 @@ RigIo::RigIo(const BusLayout& layout, std::vector<CanBus*> buses, RigIoOptions o
       c.base_id = a.base_id;
       c.calibration = a.calibration;
       c.late_after_s = e.cycle_s;
-      c.stale_after_s = options_.sensor_timeout_s;
-      c.max_force_N = options_.sensor_max_force_N;
       b->sensors.push_back(std::make_unique<ati::AtiSensor>(c, &faults_));
       b->poll_every.push_back(a.poll_every_cycles);
     }
@@ -150,7 +148,7 @@ void RigIo::BeginStartup(double now_s) {
   }
 }
 
-void RigIo::RequestStop(double now_s) {
+void RigIo::RequestShutdown(double now_s) {
   faults_.Raise(FaultCode::kStopRequested, "host", now_s);
   if (phase_ == RigIoPhase::kRunning || phase_ == RigIoPhase::kEnabling || phase_ == RigIoPhase::kReady) {
     BeginShutdown(now_s);
@@ -176,21 +174,18 @@ void RigIo::RequestAll(DriveState s, double now_s) {
   }
 }
 
-void RigIo::BeginShutdown(double now_s) {
-  phase_ = RigIoPhase::kStopping;
-  phase_t_s_ = now_s;
-}
+void RigIo::BeginShutdown(double now_s) { EnterPhase(RigIoPhase::kStopping, now_s); }
 
 void RigIo::Fail(double now_s) {
-  phase_ = RigIoPhase::kFailed;
-  phase_t_s_ = now_s;
+  EnterPhase(RigIoPhase::kFailed, now_s);
   for (FootIo& f : inputs_.foot) {
     for (AxisIo& a : f.axis) a.v_cmd_mps = 0.0;
   }
   RequestAll(DriveState::kSwitchOnDisabled, now_s);
 }
 
-void RigIo::ReadBus(BusIo& b, double now_s) {
+// The controller's state: bus-off (with a restart every kRestartEvery_s), down, error passive.
+void RigIo::CheckBusState(BusIo& b, double now_s) {
   const BusState s = b.bus->State();
   if (s == BusState::kBusOff) {
     if (!b.off) {
@@ -212,52 +207,57 @@ void RigIo::ReadBus(BusIo& b, double now_s) {
       faults_.Raise(FaultCode::kBusErrorPassive, b.name.c_str(), now_s);
     }
   }
+}
+
+// An error frame: bus-off, controller overflow, error passive.
+void RigIo::OnErrorFrame(BusIo& b, const CanFrame& f, double now_s) {
+  if ((f.id & kErrBusOff) && !b.off) {
+    b.off = true;
+    faults_.Raise(FaultCode::kBusOff, b.name.c_str(), now_s);
+  }
+  if ((f.id & kErrController) && (f.data[1] & (kErrCtrlRxOverflow | kErrCtrlTxOverflow))) {
+    faults_.Raise(FaultCode::kRxOverflow, b.name.c_str(), now_s, f.data[1]);
+  }
+  if ((f.id & kErrController) && (f.data[1] & (kErrCtrlRxPassive | kErrCtrlTxPassive))) {
+    faults_.Raise(FaultCode::kBusErrorPassive, b.name.c_str(), now_s, f.data[1]);
+  }
+}
+
+// The E-stop receiver's heartbeat: its time and button are readings (the supervisor judges them while the rig
+// runs); before the drives run, a pressed button fails the start-up.
+void RigIo::OnEstopFrame(BusIo& b, const CanFrame& f, double now_s) {
+  b.estop_seen = true;
+  b.estop_lost = false;
+  b.estop_last_s = f.t_s;
+  b.estop_pressed = f.dlc >= 1 && f.data[0] != 0;
+  if (b.estop_pressed && BeforeRunning(phase_)) faults_.Raise(FaultCode::kEstopPressed, "estop", now_s, f.data[0]);
+}
+
+// A heartbeat / boot-up from a node the layout does not know (a wrong node id, a stray device). Before the drives
+// run it is an error (the rig does not enable); while running it is only logged. True if the frame was one.
+bool RigIo::OnUnknownNode(BusIo& b, const CanFrame& f, double now_s) {
+  if (f.id <= 0x700 || f.id > 0x77F || f.id == canopen::HeartbeatId(layout_.host_node_id)) return false;
+  for (auto& d : b.drives) {
+    if (f.id == canopen::HeartbeatId(d->Config().layout.node_id)) return false;
+  }
+  faults_.Raise(FaultCode::kUnknownNode, BeforeRunning(phase_) ? Severity::kStop : Severity::kWarn, b.name.c_str(),
+                now_s, f.id - 0x700);
+  return true;
+}
+
+void RigIo::ReadBus(BusIo& b, double now_s) {
+  CheckBusState(b, now_s);
   const EstopLayout& es = b.entry->estop;
   CanFrame f;
   for (int n = 0; n < options_.max_frames_per_cycle && b.bus->TryRead(f); ++n) {
     if (f.err) {
-      if ((f.id & kErrBusOff) && !b.off) {
-        b.off = true;
-        faults_.Raise(FaultCode::kBusOff, b.name.c_str(), now_s);
-      }
-      if ((f.id & kErrController) && (f.data[1] & (kErrCtrlRxOverflow | kErrCtrlTxOverflow))) {
-        faults_.Raise(FaultCode::kRxOverflow, b.name.c_str(), now_s, f.data[1]);
-      }
-      if ((f.id & kErrController) && (f.data[1] & (kErrCtrlRxPassive | kErrCtrlTxPassive))) {
-        faults_.Raise(FaultCode::kBusErrorPassive, b.name.c_str(), now_s, f.data[1]);
-      }
-      continue;
-    }
-    if (es.present && f.id == es.id && !f.ext) {
-      b.estop_seen = true;
-      b.estop_lost = false;
-      b.estop_last_s = f.t_s;
-      b.estop_pressed = f.dlc >= 1 && f.data[0] != 0;
-      if (b.estop_pressed) faults_.Raise(FaultCode::kEstopPressed, "estop", now_s, f.data[0]);
-      continue;
-    }
-    // A heartbeat / boot-up from a node the layout does not know (a wrong node id, a stray device).
-    if (f.id > 0x700 && f.id <= 0x77F && f.id != canopen::HeartbeatId(layout_.host_node_id)) {
-      bool known = false;
-      for (auto& d : b.drives) known = known || f.id == canopen::HeartbeatId(d->Config().layout.node_id);
-      if (!known) {
-        // Before the drives run, a node the layout does not know is an error (a wrong node id, a stray
-        // device): the rig does not enable. While running it is only logged.
-        faults_.Raise(FaultCode::kUnknownNode, BeforeRunning(phase_) ? Severity::kStop : Severity::kWarn,
-                      b.name.c_str(), now_s, f.id - 0x700);
-        continue;
-      }
-    }
-    bool taken = false;
-    for (auto& d : b.drives) {
-      if (d->OnFrame(f)) {
-        taken = true;
-        break;
-      }
-    }
-    if (taken) continue;
-    for (auto& a : b.sensors) {
-      if (a->OnFrame(f)) break;
+      OnErrorFrame(b, f, now_s);
+    } else if (es.present && f.id == es.id && !f.ext) {
+      OnEstopFrame(b, f, now_s);
+    } else if (!OnUnknownNode(b, f, now_s)) {
+      bool taken = false;
+      for (auto& d : b.drives) taken = taken || d->OnFrame(f);
+      for (auto& a : b.sensors) taken = taken || a->OnFrame(f);
     }
   }
   const uint64_t dropped = b.bus->Stats().rx_dropped;
@@ -265,7 +265,8 @@ void RigIo::ReadBus(BusIo& b, double now_s) {
     faults_.Raise(FaultCode::kRxOverflow, b.name.c_str(), now_s, uint32_t(dropped - b.last_dropped));
     b.last_dropped = dropped;
   }
-  if (es.present && phase_ != RigIoPhase::kIdle && !b.estop_lost &&
+  // Start-up: the sequencer does not enable without the E-stop's heartbeat. Running: the supervisor judges its age.
+  if (es.present && BeforeRunning(phase_) && !b.estop_lost &&
       now_s - b.estop_last_s > es.missed_periods * es.period_s) {
     b.estop_lost = true;
     faults_.Raise(FaultCode::kEstopHeartbeatLost, "estop", now_s, uint32_t((now_s - b.estop_last_s) * 1e3));
@@ -314,163 +315,172 @@ void RigIo::ProcessRx(double now_s) {
     for (auto& d : b->drives) d->Process(now_s, *b->bus);
     for (auto& a : b->sensors) a->Process(now_s, *b->bus);
   }
-  const bool startup = phase_ == RigIoPhase::kCheckingBuses || phase_ == RigIoPhase::kConfiguring ||
-                       phase_ == RigIoPhase::kStarting || phase_ == RigIoPhase::kTaring ||
-                       phase_ == RigIoPhase::kEnabling;
-  if (startup && now_s - startup_t_s_ > options_.startup_timeout_s) {
+  if (BeforeRunning(phase_) && now_s - startup_t_s_ > options_.startup_timeout_s) {
     faults_.Raise(FaultCode::kStartupTimeout, "rig", now_s, uint32_t(phase_));
   }
-  // A stop fault: before anything is enabled the start-up fails; afterwards the rig stops.
+  // A stop fault before anything is enabled fails the start-up; while enabling it starts the shutdown. While the rig
+  // runs it is only reported (Faults()): the supervisor makes the safe stop, the shutdown waits for RequestShutdown.
   if (faults_.stop_requested) {
-    if (phase_ == RigIoPhase::kCheckingBuses || phase_ == RigIoPhase::kConfiguring ||
-        phase_ == RigIoPhase::kStarting || phase_ == RigIoPhase::kTaring) {
+    if (BeforeRunning(phase_) && phase_ != RigIoPhase::kEnabling) {
       Fail(now_s);
     } else if (phase_ == RigIoPhase::kEnabling) {
       BeginShutdown(now_s);
-    } else if ((phase_ == RigIoPhase::kRunning || phase_ == RigIoPhase::kReady) && !options_.supervisor_stops) {
-      BeginShutdown(now_s);
     }
   }
-  auto drive_fault = [](const Cia402Drive& d) { return d.Phase() != cia402::DrivePhase::kFault; };
   switch (phase_) {
+    case RigIoPhase::kCheckingBuses: StepCheckingBuses(now_s); break;
+    case RigIoPhase::kConfiguring: StepConfiguring(now_s); break;
+    case RigIoPhase::kStarting: StepStarting(now_s); break;
+    case RigIoPhase::kTaring: StepTaring(now_s); break;
+    case RigIoPhase::kEnabling: StepEnabling(now_s); break;
+    case RigIoPhase::kStopping:
+    case RigIoPhase::kHolding:
+    case RigIoPhase::kDisabling: StepShutdown(now_s); break;
     case RigIoPhase::kIdle:
-    case RigIoPhase::kStopped:
-    case RigIoPhase::kFailed:
-      break;
-    case RigIoPhase::kCheckingBuses: {
-      bool ok = true;
-      for (auto& b : buses_) {
-        const BusState s = b->bus->State();
-        if (s == BusState::kBusOff || s == BusState::kDown) {
-          faults_.Raise(FaultCode::kBusDown, b->name.c_str(), now_s, uint32_t(s));
-          ok = false;
-        }
-      }
-      if (!ok) {
-        Fail(now_s);
-        break;
-      }
-      for (auto& b : buses_) {
-        b->bus->TryWrite(canopen::NmtFrame(canopen::NmtCommand::kEnterPreOperational, 0));
-        for (auto& d : b->drives) d->BeginConfigure(now_s);
-        for (auto& a : b->sensors) a->BeginStartup(now_s);
-      }
-      phase_ = RigIoPhase::kConfiguring;
-      phase_t_s_ = now_s;
-      break;
-    }
-    case RigIoPhase::kConfiguring: {
-      bool done = true;
-      for (auto& b : buses_) {
-        for (auto& d : b->drives) done = done && d->Phase() == cia402::DrivePhase::kConfigured;
-        for (auto& a : b->sensors) done = done && a->State() == ati::AtiState::kReady;
-      }
-      if (!AllDrives(drive_fault)) {
-        Fail(now_s);
-        break;
-      }
-      if (done) {
-        for (auto& b : buses_) {
-          for (auto& d : b->drives) d->Start(now_s, *b->bus);
-        }
-        phase_ = RigIoPhase::kStarting;
-        phase_t_s_ = now_s;
-      }
-      break;
-    }
-    case RigIoPhase::kStarting:
-      if (!AllDrives(drive_fault)) {
-        Fail(now_s);
-      } else if (AllDrives([](const Cia402Drive& d) { return d.Phase() == cia402::DrivePhase::kOperational; })) {
-        for (auto& b : buses_) {
-          for (auto& a : b->sensors) a->BeginTare(options_.tare_samples);
-        }
-        phase_ = RigIoPhase::kTaring;
-        phase_t_s_ = now_s;
-      }
-      break;
-    case RigIoPhase::kTaring: {
-      bool done = true;
-      for (auto& b : buses_) {
-        for (auto& a : b->sensors) done = done && a->TareDone();
-      }
-      bool estop_ok = true;
-      for (auto& b : buses_) {
-        if (b->entry->estop.present) estop_ok = estop_ok && b->estop_seen && !b->estop_pressed;
-      }
-      if (done && options_.tare_max_force_N > 0) {
-        for (auto& b : buses_) {
-          for (auto& a : b->sensors) {
-            ati::Wrench w;
-            if (!TareOf(*a, &w)) continue;
-            const double f = std::sqrt(w.fx_N * w.fx_N + w.fy_N * w.fy_N + w.fz_N * w.fz_N);
-            if (f > options_.tare_max_force_N) {
-              faults_.Raise(FaultCode::kTareLoaded, a->Config().name.c_str(), now_s, uint32_t(std::lround(f)));
-            }
-          }
-        }
-        if (faults_.stop_requested) {
-          Fail(now_s);
-          break;
-        }
-      }
-      if (done && estop_ok) {
-        RequestAll(options_.dry_run ? DriveState::kReadyToSwitchOn : DriveState::kOperationEnabled, now_s);
-        phase_ = RigIoPhase::kEnabling;
-        phase_t_s_ = now_s;
-      }
-      break;
-    }
-    case RigIoPhase::kEnabling:
-      if (AllDrives([](const Cia402Drive& d) { return d.AtTarget(); })) {
-        for (auto& b : buses_) {
-          for (auto& d : b->drives) d->Supervise(true);
-        }
-        phase_ = options_.dry_run ? RigIoPhase::kReady : RigIoPhase::kRunning;
-        phase_t_s_ = now_s;
-      }
-      break;
     case RigIoPhase::kRunning:
     case RigIoPhase::kReady:
-      break;
-    case RigIoPhase::kStopping: {
-      bool all_zero = true;
-      for (const FootIo& f : inputs_.foot) {
-        for (const AxisIo& a : f.axis) all_zero = all_zero && a.v_cmd_mps == 0.0;
-      }
-      if (all_zero) {
-        phase_ = RigIoPhase::kHolding;
-        phase_t_s_ = now_s;
-      }
-      break;
-    }
-    case RigIoPhase::kHolding:
-      if (now_s - phase_t_s_ >= options_.hold_s) {
-        RequestAll(DriveState::kReadyToSwitchOn, now_s);
-        disabling_to_sod_ = false;
-        phase_ = RigIoPhase::kDisabling;
-        phase_t_s_ = now_s;
-      }
-      break;
-    case RigIoPhase::kDisabling: {
-      const bool there = AllDrives([](const Cia402Drive& d) {
-        return d.Phase() != cia402::DrivePhase::kOperational || d.AtTarget() ||
-               d.Status().state == DriveState::kFault;
-      });
-      if (there || now_s - phase_t_s_ > options_.state_timeout_s) {
-        if (!disabling_to_sod_) {
-          RequestAll(DriveState::kSwitchOnDisabled, now_s);
-          disabling_to_sod_ = true;
-          phase_t_s_ = now_s;
-        } else {
-          phase_ = RigIoPhase::kStopped;
-          phase_t_s_ = now_s;
-        }
-      }
-      break;
-    }
+    case RigIoPhase::kStopped:
+    case RigIoPhase::kFailed: break;
   }
   Publish(now_s);
+}
+
+void RigIo::EnterPhase(RigIoPhase p, double now_s) {
+  phase_ = p;
+  phase_t_s_ = now_s;
+}
+
+namespace {
+bool NotFaulted(const Cia402Drive& d) { return d.Phase() != cia402::DrivePhase::kFault; }
+}  // namespace
+
+// Every bus up, then NMT pre-operational and each node's configuration.
+void RigIo::StepCheckingBuses(double now_s) {
+  bool ok = true;
+  for (auto& b : buses_) {
+    const BusState s = b->bus->State();
+    if (s == BusState::kBusOff || s == BusState::kDown) {
+      faults_.Raise(FaultCode::kBusDown, b->name.c_str(), now_s, uint32_t(s));
+      ok = false;
+    }
+  }
+  if (!ok) {
+    Fail(now_s);
+    return;
+  }
+  for (auto& b : buses_) {
+    b->bus->TryWrite(canopen::NmtFrame(canopen::NmtCommand::kEnterPreOperational, 0));
+    for (auto& d : b->drives) d->BeginConfigure(now_s);
+    for (auto& a : b->sensors) a->BeginStartup(now_s);
+  }
+  EnterPhase(RigIoPhase::kConfiguring, now_s);
+}
+
+// Every drive configured (SDO) and every sensor ready, then NMT start.
+void RigIo::StepConfiguring(double now_s) {
+  bool done = true;
+  for (auto& b : buses_) {
+    for (auto& d : b->drives) done = done && d->Phase() == cia402::DrivePhase::kConfigured;
+    for (auto& a : b->sensors) done = done && a->State() == ati::AtiState::kReady;
+  }
+  if (!AllDrives(NotFaulted)) {
+    Fail(now_s);
+  } else if (done) {
+    for (auto& b : buses_) {
+      for (auto& d : b->drives) d->Start(now_s, *b->bus);
+    }
+    EnterPhase(RigIoPhase::kStarting, now_s);
+  }
+}
+
+// Every drive operational, then the tare.
+void RigIo::StepStarting(double now_s) {
+  if (!AllDrives(NotFaulted)) {
+    Fail(now_s);
+  } else if (AllDrives([](const Cia402Drive& d) { return d.Phase() == cia402::DrivePhase::kOperational; })) {
+    for (auto& b : buses_) {
+      for (auto& a : b->sensors) a->BeginTare(options_.tare_samples);
+    }
+    EnterPhase(RigIoPhase::kTaring, now_s);
+  }
+}
+
+// Every sensor tared (and, with tare_max_force_N, unloaded), the E-stop heard and released: then enable (a dry run:
+// only to Ready to switch on).
+void RigIo::StepTaring(double now_s) {
+  bool done = true;
+  for (auto& b : buses_) {
+    for (auto& a : b->sensors) done = done && a->TareDone();
+  }
+  bool estop_released = true;
+  for (auto& b : buses_) {
+    if (b->entry->estop.present) estop_released = estop_released && b->estop_seen && !b->estop_pressed;
+  }
+  if (done && options_.tare_max_force_N > 0) {
+    CheckTareUnloaded(now_s);
+    if (faults_.stop_requested) {
+      Fail(now_s);
+      return;
+    }
+  }
+  if (done && estop_released) {
+    RequestAll(options_.dry_run ? DriveState::kReadyToSwitchOn : DriveState::kOperationEnabled, now_s);
+    EnterPhase(RigIoPhase::kEnabling, now_s);
+  }
+}
+
+// A sensor whose untared mean |F| exceeds tare_max_force_N: someone on the platform (tare_loaded).
+void RigIo::CheckTareUnloaded(double now_s) {
+  for (auto& b : buses_) {
+    for (auto& a : b->sensors) {
+      ati::Wrench w;
+      if (!TareOf(*a, &w)) continue;
+      const double f = std::sqrt(w.fx_N * w.fx_N + w.fy_N * w.fy_N + w.fz_N * w.fz_N);
+      if (f > options_.tare_max_force_N) {
+        faults_.Raise(FaultCode::kTareLoaded, a->Config().name.c_str(), now_s, uint32_t(std::lround(f)));
+      }
+    }
+  }
+}
+
+// Every drive at its requested state: running (or the dry run's ready), the drives supervised.
+void RigIo::StepEnabling(double now_s) {
+  if (!AllDrives([](const Cia402Drive& d) { return d.AtTarget(); })) return;
+  for (auto& b : buses_) {
+    for (auto& d : b->drives) d->Supervise(true);
+  }
+  EnterPhase(options_.dry_run ? RigIoPhase::kReady : RigIoPhase::kRunning, now_s);
+}
+
+// The shutdown sequence: the commands decelerated to 0 (ProcessTx), held hold_s, then disable in order (disable
+// operation -> shutdown -> disable voltage), each transition within state_timeout_s.
+void RigIo::StepShutdown(double now_s) {
+  if (phase_ == RigIoPhase::kStopping) {
+    bool all_zero = true;
+    for (const FootIo& f : inputs_.foot) {
+      for (const AxisIo& a : f.axis) all_zero = all_zero && a.v_cmd_mps == 0.0;
+    }
+    if (all_zero) EnterPhase(RigIoPhase::kHolding, now_s);
+  } else if (phase_ == RigIoPhase::kHolding) {
+    if (now_s - phase_t_s_ >= options_.hold_s) {
+      RequestAll(DriveState::kReadyToSwitchOn, now_s);
+      disabling_to_sod_ = false;
+      EnterPhase(RigIoPhase::kDisabling, now_s);
+    }
+  } else if (phase_ == RigIoPhase::kDisabling) {
+    const bool there = AllDrives([](const Cia402Drive& d) {
+      return d.Phase() != cia402::DrivePhase::kOperational || d.AtTarget() || d.Status().state == DriveState::kFault;
+    });
+    if (there || now_s - phase_t_s_ > options_.state_timeout_s) {
+      if (!disabling_to_sod_) {
+        RequestAll(DriveState::kSwitchOnDisabled, now_s);
+        disabling_to_sod_ = true;
+        phase_t_s_ = now_s;
+      } else {
+        EnterPhase(RigIoPhase::kStopped, now_s);
+      }
+    }
+  }
 }
 
 void RigIo::ProcessTx(double now_s) {
@@ -498,7 +508,6 @@ void RigIo::ProcessTx(double now_s) {
 void RigIo::Publish(double now_s) {
   inputs_.phase = phase_;
   inputs_.t_s = now_s;
-  bool estop_ok = inputs_.estop_present;
   for (auto& b : buses_) {
     for (auto& d : b->drives) {
       const auto& L = d->Config().layout;
@@ -508,12 +517,10 @@ void RigIo::Publish(double now_s) {
       inputs_.foot[b->entry->ati[k].foot].force = b->sensors[k]->Reading();
     }
     if (b->entry->estop.present) {
-      estop_ok = estop_ok && b->estop_seen && !b->estop_lost && !b->estop_pressed;
       inputs_.estop_pressed = b->estop_pressed;
       inputs_.estop_last_s = b->estop_seen ? b->estop_last_s : -1.0;
     }
   }
-  inputs_.estop_ok = estop_ok;
 }
 
 std::vector<std::string> RigIo::NodeReport() const {

@@ -1,17 +1,19 @@
 // The rig's CAN I/O: every bus of the layout with its drives, ATI sensors, SYNC, host heartbeat and E-stop
 // receiver, run as one start-up sequencer and cyclic exchange. It is what the runtime's CAN backend wraps:
 // the supervisor and controller see only RigIoInputs (wrench per foot, drive status per axis, E-stop) and
-// RigIoFaults (named reasons), and hand back RigIoCommands (velocity per axis).
+// RigIoFaults (named I/O faults), and hand back RigIoCommands (velocity per axis). RigIo reports; it does not judge
+// the readings: sensor age and range, the limit switches and (while running) the E-stop are the supervisor's.
 //
 // Start-up: check buses -> configure (NMT pre-operational, each drive's SDO sequence, each sensor's queries;
 // serials and names logged) -> start (NMT start, SYNC on) -> tare (average N readings per sensor, user off
 // the platforms) -> enable (each drive to Operation enabled; --dry-run: to Ready to switch on only) -> run.
 // Any stop fault before enabling ends in kFailed (nothing is enabled); so does a node the layout does not know
 // (unknown_node is a stop fault until the drives run, a warning after) and, with tare_max_force_N, a loaded tare.
-// A stop fault while enabling or running (or RequestStop) starts the stop: decelerate every axis command to 0 at
-// stop_decel_mps2, hold hold_s at zero, then disable in order (disable operation -> shutdown -> disable voltage).
-// With supervisor_stops (the runtime backend, can_backend.hpp) a fault while running is only reported: the
-// safety supervisor above makes the safe stop and holds with the drives enabled; only RequestStop disables.
+// The E-stop gates the enable: pressed or silent before the drives run, the start-up fails (estop_pressed,
+// estop_heartbeat_lost). A stop fault while enabling, or RequestShutdown, starts the shutdown sequence: decelerate
+// every axis command to 0 at stop_decel_mps2, hold hold_s at zero, then disable in order (disable operation ->
+// shutdown -> disable voltage). A fault while running is only reported (Faults()): the safety supervisor above makes
+// the safe stop and holds with the drives enabled; the backend runs the shutdown after it (CanRigBackend::Stop).
 // Drives that lose the host (bus-off, host dead) stop themselves: their heartbeat consumer (0x1016) and
 // abort-connection option (0x6007 = quick stop) are configured at start-up.
 //
@@ -39,18 +41,13 @@ struct RigIoOptions {
   cia402::DriveUnits units_z;
   bool dry_run = false;                // everything but enabling the drives
   int tare_samples = 50;               // readings averaged per sensor for the tare
-  double sensor_timeout_s = 0.005;     // profile safety.sensor_timeout_s
-  double sensor_max_force_N = 2000.0;  // profile safety.sensor_max_force_N
-  double stop_decel_mps2 = 5.0;        // profile safety.stop_decel_mps2
+  double sensor_timeout_s = 0.005;     // profile safety.sensor_timeout_s: each sensor's poll period must be shorter
+  double stop_decel_mps2 = 5.0;        // profile safety.stop_decel_mps2: the shutdown's deceleration
   double hold_s = 0.2;                 // hold at zero velocity before disabling
   double sdo_timeout_s = 0.05;
   double state_timeout_s = 0.5;        // per drive-state transition
   double startup_timeout_s = 5.0;      // the whole start-up
   int max_frames_per_cycle = 512;      // per bus, so a babbling node cannot stall the loop
-  // true: a stop fault while running is only reported (Faults()); the drives keep following the commands,
-  // which the runtime's safety supervisor ramps to 0 and holds (drives enabled: Z never drops). The ordered
-  // stop (decelerate, hold, disable) then runs on RequestStop only. false: RigIo stops on its own.
-  bool supervisor_stops = false;
   // > 0: the tare fails (tare_loaded, the rig never enables) if a sensor's untared mean |F| exceeds this (N):
   // someone is standing on the platform, or the sensor is far off its zero.
   double tare_max_force_N = 0.0;
@@ -90,7 +87,6 @@ struct FootIo {
 struct RigIoInputs {
   PerFoot<FootIo> foot;
   bool estop_present = false;
-  bool estop_ok = false;               // heartbeat fresh and not pressed
   bool estop_pressed = false;          // the newest E-stop heartbeat says pressed
   double estop_last_s = -1.0;
   RigIoPhase phase = RigIoPhase::kIdle;
@@ -123,7 +119,9 @@ class RigIo {
   void ProcessRx(double now_s);
   void ProcessTx(double now_s);
   void SetCommands(const RigIoCommands& c) { commands_ = c; }
-  void RequestStop(double now_s);
+  // The shutdown sequence (after the supervisor's safe stop; or a start-up given up): running or enabling, decelerate,
+  // hold, disable in order; earlier in the start-up, fail (nothing is enabled).
+  void RequestShutdown(double now_s);
 
   RigIoPhase Phase() const { return phase_; }
   const RigIoInputs& Inputs() const { return inputs_; }
@@ -142,11 +140,24 @@ class RigIo {
 
  private:
   struct BusIo;
-  // The shutdown sequence (decelerate the commands, hold, disable in order): in the runtime backend it runs only on
-  // RequestStop, after the supervisor's own safe stop has brought every axis to rest; without supervisor_stops
-  // (RigIo alone, its tests) a stop fault starts it too.
+  // The shutdown sequence (decelerate the commands, hold, disable in order): on RequestShutdown, after the
+  // supervisor's own safe stop has brought every axis to rest, or a stop fault while enabling.
   void BeginShutdown(double now_s);
   void Fail(double now_s);
+  void EnterPhase(RigIoPhase p, double now_s);
+  // ProcessRx's steps, one per phase of the start-up, and the shutdown's.
+  void StepCheckingBuses(double now_s);
+  void StepConfiguring(double now_s);
+  void StepStarting(double now_s);
+  void StepTaring(double now_s);
+  void CheckTareUnloaded(double now_s);
+  void StepEnabling(double now_s);
+  void StepShutdown(double now_s);
+  // ReadBus's steps.
+  void CheckBusState(BusIo& b, double now_s);
+  void OnErrorFrame(BusIo& b, const CanFrame& f, double now_s);
+  void OnEstopFrame(BusIo& b, const CanFrame& f, double now_s);
+  bool OnUnknownNode(BusIo& b, const CanFrame& f, double now_s);
   void ReadBus(BusIo& b, double now_s);
   void WriteBus(BusIo& b, double now_s);
   void Publish(double now_s);

@@ -1,7 +1,11 @@
 // End-to-end tests of the rig's CAN I/O on the default layout: two memory buses with 4 simulated CiA 402
 // drives, 2 simulated ATI sensors and the E-stop receiver. Full start-up, 10 s of 1 kHz cycles with a
-// stand-in controller (sine velocity commands, a moving wrench), and every fault path ending in a named
-// reason and the ordered stop (or, before enabling, a failed start-up with nothing enabled).
+// stand-in controller (sine velocity commands, a moving wrench), every I/O fault path ending in a named fault
+// while RigIo keeps running (the supervisor judges; can_backend_test runs each path into its safe stop), the
+// shutdown sequence on request, and, before enabling, a failed start-up with nothing enabled.
+// What the supervisor judges from the readings (sensor age and range, limit switches, the E-stop while running) is
+// reported here as readings, not as faults; each rule trips in can_backend_test (CanBackendFault.*) and in
+// control/core's supervisor tests.
 #include "control/can/rig_io.hpp"
 
 #include <gtest/gtest.h>
@@ -126,7 +130,8 @@ TEST(RigIo, FullStartupOfFourDrivesTwoSensorsAndSync) {
   const auto& in = w.rig->Inputs();
   ASSERT_TRUE(in.foot[Foot::kRight].force.valid);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(in.foot[Foot::kRight].force.wrench[i], 0.0, 1e-9);
-  EXPECT_TRUE(in.estop_ok);
+  EXPECT_FALSE(in.estop_pressed);
+  EXPECT_GT(in.estop_last_s, w.t - 0.2);  // the E-stop's heartbeat, 10 Hz
   EXPECT_TRUE(in.foot[Foot::kLeft].axis[Axis::kZ].present);
   // The SocketCAN filter list of the right bus: 2 drives x (sdo, hb, emcy, 2 tpdo) + 16 ATI ids + E-stop.
   EXPECT_EQ(w.rig->RxIds(0).size(), 2u * 5u + 16u + 1u);
@@ -291,11 +296,20 @@ TEST(RigIoFault, AtiSilentAtStartup) {
   EXPECT_FALSE(w.ever_enabled);
 }
 
+// The E-stop gates the enable: pressed, or silent, before the drives run, the start-up fails with it named.
 TEST(RigIoFault, EstopPressedBeforeEnableNeverEnables) {
   World w;
   w.estop.SetPressed(true);
   EXPECT_FALSE(w.StartUp());
   EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kEstopPressed));
+  EXPECT_FALSE(w.ever_enabled);
+}
+
+TEST(RigIoFault, EstopSilentBeforeEnableNeverEnables) {
+  World w;
+  w.estop.SetSilent(true);
+  EXPECT_FALSE(w.StartUp());
+  EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kEstopHeartbeatLost, "estop")) << w.rig->Faults().Summary();
   EXPECT_FALSE(w.ever_enabled);
 }
 
@@ -313,18 +327,23 @@ TEST(RigIoFault, OverBudgetLayoutIsRefused) {
   }
 }
 
-// ---- run-time faults: named, then decelerate, hold, disable ----
+// ---- run-time faults: named and reported, the rig keeps following the commands (the supervisor above makes the
+// safe stop); then the shutdown sequence on request: decelerate, hold, disable ----
 
-// Bring the rig up, run at `v` for a moment, inject, and return after the stop completed.
-void ExpectOrderedStop(World& w, const std::function<void()>& inject, FaultCode want, const char* source,
-                       bool all_drives_disabled = true) {
+// Bring the rig up, run at 0.25 m/s for a moment, inject; the fault is named (the first symptom may trail by a frame
+// or two: the statusword before the EMCY) and RigIo still runs and follows the commands; the shutdown on request.
+void ExpectReportedThenShutdown(World& w, const std::function<void()>& inject, FaultCode want, const char* source,
+                                bool all_drives_disabled = true) {
   ASSERT_TRUE(w.StartUp()) << w.rig->Faults().Summary();
   w.RunCommanded(0.25, 0.3);
   inject();
-  ASSERT_TRUE(w.RunUntil([&] { return w.rig->Phase() != RigIoPhase::kRunning; }, 1.0)) << w.rig->Faults().Summary();
-  // The named reason (it may trail the first symptom by a frame or two: the statusword before the EMCY).
-  ASSERT_TRUE(w.RunUntil([&] { return w.rig->Faults().Has(want, source); }, 0.01)) << w.rig->Faults().Summary();
-  // The stop ramp: the commands fall at stop_decel_mps2 = 5 m/s^2: 0.25 m/s in 50 ms.
+  ASSERT_TRUE(w.RunUntil([&] { return w.rig->Faults().Has(want, source); }, 1.0)) << w.rig->Faults().Summary();
+  EXPECT_TRUE(w.rig->Faults().stop_requested);
+  w.RunCommanded(0.25, 0.05);
+  EXPECT_EQ(w.rig->Phase(), RigIoPhase::kRunning) << "RigIo reports, the supervisor judges";
+  for (RigAxis a : kRigAxes) EXPECT_EQ(w.rig->Inputs().foot[a.foot].axis[a.axis].v_cmd_mps, 0.25) << RigAxisName(a);
+  // The shutdown sequence: the commands fall at stop_decel_mps2 = 5 m/s^2: 0.25 m/s in 50 ms, hold, disable.
+  w.rig->RequestShutdown(w.t);
   ASSERT_TRUE(w.RunUntil([&] { return w.rig->Phase() == RigIoPhase::kHolding; }, 0.2)) << RigIoPhaseName(w.rig->Phase());
   ASSERT_TRUE(w.Stopped()) << RigIoPhaseName(w.rig->Phase());
   if (all_drives_disabled) {
@@ -339,12 +358,12 @@ void ExpectOrderedStop(World& w, const std::function<void()>& inject, FaultCode 
 
 TEST(RigIoFault, HeartbeatLost) {
   World w;
-  ExpectOrderedStop(w, [&] { w.d(3).SetHeartbeatEnabled(false); }, FaultCode::kHeartbeatLost, "left_z");
+  ExpectReportedThenShutdown(w, [&] { w.d(3).SetHeartbeatEnabled(false); }, FaultCode::kHeartbeatLost, "left_z");
 }
 
 TEST(RigIoFault, EmcyDuringRun) {
   World w;
-  ExpectOrderedStop(w, [&] { w.d(0).InjectFault(0x8611, 0x21); }, FaultCode::kEmcy, "right_x");
+  ExpectReportedThenShutdown(w, [&] { w.d(0).InjectFault(0x8611, 0x21); }, FaultCode::kEmcy, "right_x");
   const FaultEntry* e = w.rig->Faults().Find(FaultCode::kEmcy);
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(RigIoFaults::Describe(*e),
@@ -356,18 +375,18 @@ TEST(RigIoFault, EmcyDuringRun) {
 
 TEST(RigIoFault, AtiStatusErrorBits) {
   World w;
-  ExpectOrderedStop(w, [&] { w.ati_l.SetStatus(0x8000 | (1u << 5)); }, FaultCode::kAtiSupplyLow, "left_ft");
+  ExpectReportedThenShutdown(w, [&] { w.ati_l.SetStatus(0x8000 | (1u << 5)); }, FaultCode::kAtiSupplyLow, "left_ft");
   EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kAtiAnyError, "left_ft"));
 }
 
 TEST(RigIoFault, AtiFramesOutOfOrder) {
   World w;
-  ExpectOrderedStop(w, [&] { w.ati_r.SwapHalves(1); }, FaultCode::kAtiOutOfOrder, "right_ft");
+  ExpectReportedThenShutdown(w, [&] { w.ati_r.SwapHalves(1); }, FaultCode::kAtiOutOfOrder, "right_ft");
 }
 
 TEST(RigIoFault, AtiFramesLate) {
   World w;
-  ExpectOrderedStop(w,
+  ExpectReportedThenShutdown(w,
                     [&] {
                       FrameFault late;
                       late.kind = FrameFault::Kind::kDelay;
@@ -380,30 +399,40 @@ TEST(RigIoFault, AtiFramesLate) {
                     FaultCode::kAtiLateReply, "right_ft");
 }
 
-TEST(RigIoFault, AtiRepliesStop) {
+// Sensor age, the E-stop while running and the limit switches are readings for the supervisor: RigIo records no
+// fault for them and keeps running. (Their rules trip in can_backend_test: CanBackendFault.AtiSilent -> sensor_stale,
+// EstopPressed, EstopHeartbeatLost, LimitSwitch, ForceOutOfRange.)
+TEST(RigIo, WhatTheSupervisorJudgesIsReportedAsReadingsNotFaults) {
   World w;
-  ExpectOrderedStop(w, [&] { w.ati_r.SetSilent(true); }, FaultCode::kAtiTimeout, "right_ft");
-}
-
-TEST(RigIoFault, EstopPressedDuringRun) {
-  World w;
-  ExpectOrderedStop(w, [&] { w.estop.SetPressed(true); }, FaultCode::kEstopPressed, "estop");
-}
-
-TEST(RigIoFault, EstopHeartbeatLost) {
-  World w;
-  ExpectOrderedStop(w, [&] { w.estop.SetSilent(true); }, FaultCode::kEstopHeartbeatLost, "estop");
-}
-
-TEST(RigIoFault, LimitSwitch) {
-  World w;
-  ExpectOrderedStop(w, [&] { w.d(1).SetDigitalInputs(cia402::kDiNegativeLimit); }, FaultCode::kLimitSwitch,
-                    "right_z");
+  ASSERT_TRUE(w.StartUp()) << w.rig->Faults().Summary();
+  w.RunCommanded(0.1, 0.1);
+  const RigIoInputs& in = w.rig->Inputs();
+  const uint64_t seq = in.foot[Foot::kRight].force.seq;
+  w.ati_r.SetSilent(true);
+  w.estop.SetPressed(true);
+  w.d(1).SetDigitalInputs(cia402::kDiNegativeLimit);
+  ati::Wrench heavy;
+  heavy.fz_N = -3000;  // beyond the shipped profile's sensor_max_force_N (2000 N), within the gauges' span
+  w.ati_l.SetWrench(heavy);
+  w.RunCommanded(0.1, 0.05);
+  EXPECT_EQ(in.foot[Foot::kRight].force.seq, seq);                     // no new reading ...
+  EXPECT_GT(w.t - in.foot[Foot::kRight].force.t_s, 0.04);              // ... and its age shows
+  EXPECT_TRUE(in.estop_pressed);
+  EXPECT_TRUE(in.foot[Foot::kRight].axis[Axis::kZ].drive.limit_negative);
+  EXPECT_NEAR(in.foot[Foot::kLeft].force.wrench.fz_N, -3000, 1.0);     // out of range, reported as read
+  w.estop.SetPressed(false);
+  w.estop.SetSilent(true);
+  const double estop_last_s = in.estop_last_s;
+  w.RunCommanded(0.1, 0.5);
+  EXPECT_EQ(in.estop_last_s, estop_last_s);                            // the E-stop's heartbeat stopped: its age shows
+  EXPECT_EQ(w.rig->Phase(), RigIoPhase::kRunning);
+  EXPECT_EQ(w.rig->Faults().StopCount(), 0) << w.rig->Faults().Summary();
+  EXPECT_FALSE(w.rig->Faults().stop_requested);
 }
 
 TEST(RigIoFault, BusOffRecoveredStillStops) {
   World w;
-  ExpectOrderedStop(w, [&] { w.right.InjectBusOff(/*restart_fails=*/false); }, FaultCode::kBusOff,
+  ExpectReportedThenShutdown(w, [&] { w.right.InjectBusOff(/*restart_fails=*/false); }, FaultCode::kBusOff,
                     "bus right (can0)");
   EXPECT_EQ(w.right.Stats().restarts, 1u);
   EXPECT_FALSE(w.rig->Faults().Has(FaultCode::kBusRestartFailed));
@@ -411,7 +440,7 @@ TEST(RigIoFault, BusOffRecoveredStillStops) {
 
 TEST(RigIoFault, BusOffForGoodLeavesItsDrivesToQuickStopThemselves) {
   World w;
-  ExpectOrderedStop(w, [&] { w.left.InjectBusOff(/*restart_fails=*/true); }, FaultCode::kBusOff, "bus left (can1)",
+  ExpectReportedThenShutdown(w, [&] { w.left.InjectBusOff(/*restart_fails=*/true); }, FaultCode::kBusOff, "bus left (can1)",
                     /*all_drives_disabled=*/false);
   EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kBusRestartFailed, "bus left (can1)"));
   // The right bus was stopped in order by the host...
@@ -425,9 +454,17 @@ TEST(RigIoFault, BusOffForGoodLeavesItsDrivesToQuickStopThemselves) {
   }
 }
 
-TEST(RigIoFault, HostStopRequest) {
+TEST(RigIo, ShutdownOnRequestDeceleratesHoldsAndDisables) {
   World w;
-  ExpectOrderedStop(w, [&] { w.rig->RequestStop(w.t); }, FaultCode::kStopRequested, "host");
+  ASSERT_TRUE(w.StartUp()) << w.rig->Faults().Summary();
+  w.RunCommanded(0.25, 0.3);
+  w.rig->RequestShutdown(w.t);
+  const double t0 = w.t;
+  ASSERT_TRUE(w.RunUntil([&] { return w.rig->Phase() == RigIoPhase::kHolding; }, 0.2)) << RigIoPhaseName(w.rig->Phase());
+  EXPECT_NEAR(w.t - t0, 0.25 / 5.0, 0.003);  // 0.25 m/s at stop_decel_mps2 = 5 m/s^2
+  ASSERT_TRUE(w.Stopped());
+  for (auto* x : w.sim.Drives()) EXPECT_EQ(x->State(), DriveState::kSwitchOnDisabled) << DriveStateName(x->State());
+  EXPECT_EQ(w.rig->Faults().StopCount(), 0) << w.rig->Faults().Summary();
 }
 
 }  // namespace
