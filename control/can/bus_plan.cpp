@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "control/common/input_error.hpp"
+
 namespace forcebot::can {
 
 int WorstCaseFrameBits(int dlc) {
@@ -80,6 +82,81 @@ BusPlan PlanBuses(const BusLayout& layout) {
   return plan;
 }
 
+namespace {
+
+double LoadOf(const BusLayout& L, size_t k) { return PlanBus(L, L.buses[k]).load; }
+
+// 1. Move a node (sensor or drive) of bus i to another bus, if both stay under the limit.
+void SuggestMoves(const BusLayout& layout, size_t i, const BusPlanEntry& pb, double limit, PlanCheck& out) {
+  const BusEntry& b = layout.buses[i];
+  auto suggest = [&](const char* what, const std::string& name, size_t j, double li, double lj) {
+    if (li <= limit && lj <= limit) {
+      out.suggestions.push_back(std::string("move ") + what + " " + name + " to " + layout.buses[j].interface + " (" +
+                                pb.name + ": " + Pct(pb.load) + " -> " + Pct(li) + ", " + layout.buses[j].name +
+                                " -> " + Pct(lj) + ")");
+    }
+  };
+  for (size_t j = 0; j < layout.buses.size(); ++j) {
+    if (j == i) continue;
+    for (size_t a = 0; a < b.ati.size(); ++a) {
+      BusLayout L = layout;
+      L.buses[j].ati.push_back(L.buses[i].ati[a]);
+      L.buses[i].ati.erase(L.buses[i].ati.begin() + long(a));
+      suggest("ATI", b.ati[a].name, j, LoadOf(L, i), LoadOf(L, j));
+    }
+    for (size_t d = 0; d < b.drives.size(); ++d) {
+      BusLayout L = layout;
+      L.buses[j].drives.push_back(L.buses[i].drives[d]);
+      L.buses[i].drives.erase(L.buses[i].drives.begin() + long(d));
+      suggest("drive", b.drives[d].name, j, LoadOf(L, i), LoadOf(L, j));
+    }
+  }
+}
+
+// 2. Poll a sensor of bus i less often: the smallest divisor that fits.
+void SuggestSlowerPolls(const BusLayout& layout, size_t i, const BusPlanEntry& pb, double limit, PlanCheck& out) {
+  const BusEntry& b = layout.buses[i];
+  for (size_t a = 0; a < b.ati.size(); ++a) {
+    for (int n = b.ati[a].poll_every_cycles + 1; n <= 10; ++n) {
+      BusLayout L = layout;
+      L.buses[i].ati[a].poll_every_cycles = n;
+      const double li = LoadOf(L, i);
+      if (li <= limit) {
+        out.suggestions.push_back("poll ATI " + b.ati[a].name + " every " + std::to_string(n) + " cycles (" +
+                                  pb.name + ": " + Pct(pb.load) + " -> " + Pct(li) + ")");
+        break;
+      }
+    }
+  }
+}
+
+// 3. Send a PDO of bus i less often: the first of 2, 5, 10, 20 cycles that fits.
+void SuggestSlowerPdos(const BusLayout& layout, size_t i, const BusPlanEntry& pb, double limit, PlanCheck& out) {
+  const BusEntry& b = layout.buses[i];
+  for (size_t d = 0; d < b.drives.size(); ++d) {
+    for (int dir = 0; dir < 2; ++dir) {
+      const auto& pdos = dir == 0 ? b.drives[d].tpdo : b.drives[d].rpdo;
+      for (size_t p = 0; p < pdos.size(); ++p) {
+        for (int n : {2, 5, 10, 20}) {
+          if (n <= pdos[p].every_cycles) continue;
+          BusLayout L = layout;
+          auto& lp = dir == 0 ? L.buses[i].drives[d].tpdo[p] : L.buses[i].drives[d].rpdo[p];
+          lp.every_cycles = n;
+          const double li = LoadOf(L, i);
+          if (li <= limit) {
+            out.suggestions.push_back("send " + b.drives[d].name + (dir == 0 ? " tpdo" : " rpdo") +
+                                      std::to_string(pdos[p].number) + " every " + std::to_string(n) + " cycles (" +
+                                      pb.name + ": " + Pct(pb.load) + " -> " + Pct(li) + ")");
+            break;
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
 PlanCheck CheckPlan(const BusLayout& layout, double limit) {
   if (limit <= 0) limit = layout.load_limit;
   PlanCheck out;
@@ -93,68 +170,9 @@ PlanCheck CheckPlan(const BusLayout& layout, double limit) {
                            std::to_string(int(std::lround(pb.worst_bits_per_cycle))) + " bits per " +
                            std::to_string(pb.cycle_s * 1e3).substr(0, 5) + " ms cycle at " +
                            std::to_string(int(pb.bitrate_bps / 1000)) + " kbit/s)");
-    const BusEntry& b = layout.buses[i];
-    auto load_of = [](const BusLayout& L, size_t k) { return PlanBus(L, L.buses[k]).load; };
-    // 1. Move a node to another bus.
-    for (size_t j = 0; j < layout.buses.size(); ++j) {
-      if (j == i) continue;
-      for (size_t a = 0; a < b.ati.size(); ++a) {
-        BusLayout L = layout;
-        L.buses[j].ati.push_back(L.buses[i].ati[a]);
-        L.buses[i].ati.erase(L.buses[i].ati.begin() + long(a));
-        const double li = load_of(L, i), lj = load_of(L, j);
-        if (li <= limit && lj <= limit) {
-          out.suggestions.push_back("move ATI " + b.ati[a].name + " to " + layout.buses[j].interface + " (" +
-                                    pb.name + ": " + Pct(pb.load) + " -> " + Pct(li) + ", " +
-                                    layout.buses[j].name + " -> " + Pct(lj) + ")");
-        }
-      }
-      for (size_t d = 0; d < b.drives.size(); ++d) {
-        BusLayout L = layout;
-        L.buses[j].drives.push_back(L.buses[i].drives[d]);
-        L.buses[i].drives.erase(L.buses[i].drives.begin() + long(d));
-        const double li = load_of(L, i), lj = load_of(L, j);
-        if (li <= limit && lj <= limit) {
-          out.suggestions.push_back("move drive " + b.drives[d].name + " to " + layout.buses[j].interface + " (" +
-                                    pb.name + ": " + Pct(pb.load) + " -> " + Pct(li) + ", " +
-                                    layout.buses[j].name + " -> " + Pct(lj) + ")");
-        }
-      }
-    }
-    // 2. Poll a sensor less often: the smallest divisor that fits.
-    for (size_t a = 0; a < b.ati.size(); ++a) {
-      for (int n = b.ati[a].poll_every_cycles + 1; n <= 10; ++n) {
-        BusLayout L = layout;
-        L.buses[i].ati[a].poll_every_cycles = n;
-        const double li = load_of(L, i);
-        if (li <= limit) {
-          out.suggestions.push_back("poll ATI " + b.ati[a].name + " every " + std::to_string(n) + " cycles (" +
-                                    pb.name + ": " + Pct(pb.load) + " -> " + Pct(li) + ")");
-          break;
-        }
-      }
-    }
-    // 3. Send a PDO less often.
-    for (size_t d = 0; d < b.drives.size(); ++d) {
-      for (int dir = 0; dir < 2; ++dir) {
-        const auto& pdos = dir == 0 ? b.drives[d].tpdo : b.drives[d].rpdo;
-        for (size_t p = 0; p < pdos.size(); ++p) {
-          for (int n : {2, 5, 10, 20}) {
-            if (n <= pdos[p].every_cycles) continue;
-            BusLayout L = layout;
-            auto& lp = dir == 0 ? L.buses[i].drives[d].tpdo[p] : L.buses[i].drives[d].rpdo[p];
-            lp.every_cycles = n;
-            const double li = load_of(L, i);
-            if (li <= limit) {
-              out.suggestions.push_back("send " + b.drives[d].name + (dir == 0 ? " tpdo" : " rpdo") +
-                                        std::to_string(pdos[p].number) + " every " + std::to_string(n) +
-                                        " cycles (" + pb.name + ": " + Pct(pb.load) + " -> " + Pct(li) + ")");
-              break;
-            }
-          }
-        }
-      }
-    }
+    SuggestMoves(layout, i, pb, limit, out);
+    SuggestSlowerPolls(layout, i, pb, limit, out);
+    SuggestSlowerPdos(layout, i, pb, limit, out);
     if (out.suggestions.empty()) {
       out.suggestions.push_back("no single change brings bus " + pb.name +
                                 " under the limit: split its nodes over more buses, lengthen cycle_s, "
@@ -162,6 +180,16 @@ PlanCheck CheckPlan(const BusLayout& layout, double limit) {
     }
   }
   return out;
+}
+
+void RequireWithinBudget(const BusLayout& layout) {
+  const PlanCheck check = CheckPlan(layout);
+  if (check.ok) return;
+  std::string m = layout.origin + ": the bus layout is over its load budget, the rig does not start:";
+  for (const auto& p : check.problems) m += "\n  " + p;
+  m += "\n  suggestions:";
+  for (const auto& s : check.suggestions) m += "\n    " + s;
+  throw InputError(m);
 }
 
 std::string PlanToText(const BusPlan& plan) {

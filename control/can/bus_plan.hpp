@@ -52,6 +52,9 @@ struct PlanCheck {
 // that each alone bring it under: move a sensor or drive to another bus (if that bus stays under), poll a
 // sensor less often, send a PDO less often.
 PlanCheck CheckPlan(const BusLayout& layout, double limit = -1);
+// CheckPlan at the layout's limit; over it, throws InputError naming layout.origin, every problem and suggestion
+// ("<origin>: the bus layout is over its load budget, the rig does not start: ...").
+void RequireWithinBudget(const BusLayout& layout);
 
 // The plan as JSON: PlanToJson in can_json.hpp (the edge).
 // A table per bus for the terminal.

@@ -74,14 +74,7 @@ RigIo::RigIo(const BusLayout& layout, std::vector<CanBus*> buses, RigIoOptions o
     throw InputError(layout_.origin + ": " + std::to_string(layout_.buses.size()) + " buses in the layout, " +
                      std::to_string(buses.size()) + " interfaces given");
   }
-  const PlanCheck check = CheckPlan(layout_);
-  if (!check.ok) {
-    std::string msg = layout_.origin + ": bus layout over budget, the rig will not start:";
-    for (const auto& p : check.problems) msg += "\n  " + p;
-    msg += "\n  suggestions:";
-    for (const auto& s : check.suggestions) msg += "\n    " + s;
-    throw InputError(msg);
-  }
+  RequireWithinBudget(layout_);
   cycle_s_ = layout_.buses.empty() ? 0.001 : layout_.buses[0].cycle_s;
   for (const auto& e : layout_.buses) {
     if (std::fabs(e.cycle_s - cycle_s_) > 1e-12) {

@@ -48,39 +48,39 @@ void InstallStopHandlers() {
 
 constexpr double kLogSeconds = 120.0;
 
-}  // namespace
+// 1. Everything that can be checked before touching a bus: the profile, its layout within budget and at the
+// profile's period, the admittance stable, the duration.
+struct CheckedRig {
+  profile::RigProfile profile;
+  can::BusLayout layout;
+  control::ControllerParams params;
+};
 
-int RunRigCan(const RigCanOptions& o) {
-  const char* who = "forcebot rig --backend can";
-  // 1. Everything that can be checked before touching a bus.
-  const profile::RigProfile prof = profile::LoadProfileOrThrow(o.profile);
-  CheckAdmittanceStable(prof, o.profile);  // stable for the profile's whole user box, before any bus is opened
-  if (prof.bus_yaml.empty()) {
+CheckedRig CheckBeforeTheBus(const RigCanOptions& o) {
+  CheckedRig r;
+  r.profile = profile::LoadProfileOrThrow(o.profile);
+  CheckAdmittanceStable(r.profile, o.profile);  // stable for the profile's whole user box, before any bus is opened
+  if (r.profile.bus_yaml.empty()) {
     throw InputError(o.profile + ": no `bus:` section: the CAN bus layout (control/can/default_bus.yaml) is needed");
   }
-  const can::BusLayout layout = can::LoadBusLayout(o.profile);
-  const can::PlanCheck check = can::CheckPlan(layout);
-  if (!check.ok) {
-    std::string m = o.profile + ": the bus layout is over its load budget, the rig does not start:";
-    for (const auto& p : check.problems) m += "\n  " + p;
-    m += "\n  suggestions:";
-    for (const auto& s : check.suggestions) m += "\n    " + s;
-    throw InputError(m);
-  }
-  for (const auto& b : layout.buses) {
-    if (std::fabs(b.cycle_s - prof.control.period_s) > 1e-12) {
+  r.layout = can::LoadBusLayout(o.profile);
+  can::RequireWithinBudget(r.layout);
+  for (const auto& b : r.layout.buses) {
+    if (std::fabs(b.cycle_s - r.profile.control.period_s) > 1e-12) {
       throw InputError(o.profile + ": bus " + b.name + " cycle_s " + std::to_string(b.cycle_s) +
-                       " differs from control.period_s " + std::to_string(prof.control.period_s) +
+                       " differs from control.period_s " + std::to_string(r.profile.control.period_s) +
                        ": one control cycle drives every bus");
     }
   }
-  const control::ControllerParams params = control::ParamsFromProfile(prof);
+  r.params = control::ParamsFromProfile(r.profile);
   if (o.duration_s < 0 || !std::isfinite(o.duration_s)) throw InputError("--duration: must be >= 0");
+  return r;
+}
 
-  // 2. The buses.
+// 2. One raw CAN socket per bus of the layout; empty (with the reason printed) if one cannot be opened.
+std::vector<std::unique_ptr<can::SocketCanBus>> OpenBuses(const can::BusLayout& layout, const char* who) {
   const double clock_offset_s = can::RealtimeToMonotonicOffset();
   std::vector<std::unique_ptr<can::SocketCanBus>> sockets;
-  std::vector<can::CanBus*> buses;
   for (size_t i = 0; i < layout.buses.size(); ++i) {
     can::SocketCanOptions so;
     so.interface = layout.buses[i].interface;
@@ -91,21 +91,61 @@ int RunRigCan(const RigCanOptions& o) {
     if (!s) {
       std::cerr << who << ": error: cannot open bus " << layout.buses[i].name << " (" << so.interface
                 << "): " << err << "\n  nothing was started; the drives were not touched\n";
-      return 2;
+      return {};
     }
-    buses.push_back(s.get());
     sockets.push_back(std::move(s));
   }
+  return sockets;
+}
+
+// The run's own part of can_report.json: the loop, how it ended, the supervisor's verdict.
+nlohmann::json RunReport(const can::CanSessionResult& res, const runtime::RigLog& log) {
+  return {{"loop",
+           {{"cycles", res.loop.cycles},
+            {"overruns", res.loop.overruns},
+            {"step_median_us", res.loop.step_median_us},
+            {"step_p99_us", res.loop.step_p99_us},
+            {"step_max_us", res.loop.step_max_us},
+            {"loop_s", res.loop.loop_s}}},
+          {"stop_cause", control::StopCauseName(res.stop_cause)},
+          {"supervisor_fault", control::FaultName(res.fault)},
+          {"fault_cause", res.cause_name},
+          {"supervisor_mode", control::ModeName(res.mode)},
+          {"log_rows_dropped", log.dropped()}};
+}
+
+void PrintOutcome(const char* who, const can::CanSessionResult& res, const can::CanRigBackend& backend,
+                  bool clean_stop) {
+  std::cout << who << ": " << res.loop.cycles << " cycles, " << res.loop.overruns << " overruns, step median "
+            << res.loop.step_median_us << " us, max " << res.loop.step_max_us << " us\n"
+            << "  ended by: " << control::StopCauseName(res.stop_cause)
+            << (res.fault == control::FaultCode::kNone
+                    ? std::string()
+                    : std::string(" (") + control::FaultName(res.fault) + ": " + res.cause_name + ")")
+            << ", supervisor " << control::ModeName(res.mode)
+            << "\n  shutdown: " << can::StopOutcomeName(backend.Outcome()) << "\n";
+  if (!clean_stop) std::cout << "  stop faults:\n" << backend.FaultReport();
+}
+
+}  // namespace
+
+int RunRigCan(const RigCanOptions& o) {
+  const char* who = "forcebot rig --backend can";
+  const CheckedRig rig = CheckBeforeTheBus(o);
+  const auto sockets = OpenBuses(rig.layout, who);
+  if (sockets.size() != rig.layout.buses.size()) return 2;
+  std::vector<can::CanBus*> buses;
+  for (const auto& s : sockets) buses.push_back(s.get());
 
   // 3. Start-up (no drive is enabled unless every step passed).
   g_stop.store(false);
   InstallStopHandlers();
   for (const auto& w : runtime::SetupRealtime(80)) std::cerr << who << ": warning: " << w << "\n";
-  can::CanBackendOptions bo = can::BackendOptionsFromProfile(prof, o.dry_run);
+  can::CanBackendOptions bo = can::BackendOptionsFromProfile(rig.profile, o.dry_run);
   bo.log = [who](const std::string& m) { std::cerr << who << ": " << m << "\n"; };
   bo.abort = &g_stop;
   can::MonotonicBusClock clock;
-  can::CanRigBackend backend(layout, buses, &clock, bo);
+  can::CanRigBackend backend(rig.layout, buses, &clock, bo);
   std::string error;
   output::OutputDir out(o.out_dir, output::OutputDir::Mode::kLive);  // lock; the log is written in place
   out.AddInput(o.profile);
@@ -124,12 +164,12 @@ int RunRigCan(const RigCanOptions& o) {
   }
   std::cerr << backend.ReportText();
 
-  // 4. The loop, ended by the supervisor's safe stop (duration, signal or fault), then the ordered shutdown.
-  runtime::RigController controller(params, 0.0);
-  VrSession vr(o.vr, prof, out.Path(), who);
+  // 4. The loop, ended by the supervisor's safe stop (duration, signal or fault), then the shutdown sequence.
+  runtime::RigController controller(rig.params, 0.0);
+  VrSession vr(o.vr, rig.profile, out.Path(), who);
   controller.SetHook(vr.hook());
   can::CanSessionOptions so;
-  so.period_s = prof.control.period_s;
+  so.period_s = rig.profile.control.period_s;
   so.duration_s = o.duration_s > 0 ? o.duration_s : 1e9;
   so.activate = !o.dry_run;
   so.realtime = true;
@@ -146,27 +186,8 @@ int RunRigCan(const RigCanOptions& o) {
   vr.Finish();
   // Typed: the run ended by a request (end of run, signal) and no fault came before or after it.
   const bool clean_stop = control::IsStopRequest(res.stop_cause) && res.fault == control::FaultCode::kNone;
-  write_report({{"loop",
-                 {{"cycles", res.loop.cycles},
-                  {"overruns", res.loop.overruns},
-                  {"step_median_us", res.loop.step_median_us},
-                  {"step_p99_us", res.loop.step_p99_us},
-                  {"step_max_us", res.loop.step_max_us},
-                  {"loop_s", res.loop.loop_s}}},
-                {"stop_cause", control::StopCauseName(res.stop_cause)},
-                {"supervisor_fault", control::FaultName(res.fault)},
-                {"fault_cause", res.cause_name},
-                {"supervisor_mode", control::ModeName(res.mode)},
-                {"log_rows_dropped", log.dropped()}});
-  std::cout << who << ": " << res.loop.cycles << " cycles, " << res.loop.overruns << " overruns, step median "
-            << res.loop.step_median_us << " us, max " << res.loop.step_max_us << " us\n"
-            << "  ended by: " << control::StopCauseName(res.stop_cause)
-            << (res.fault == control::FaultCode::kNone
-                    ? std::string()
-                    : std::string(" (") + control::FaultName(res.fault) + ": " + res.cause_name + ")")
-            << ", supervisor " << control::ModeName(res.mode)
-            << "\n  shutdown: " << can::StopOutcomeName(backend.Outcome()) << "\n";
-  if (!clean_stop) std::cout << "  stop faults:\n" << backend.FaultReport();
+  write_report(RunReport(res, log));
+  PrintOutcome(who, res, backend, clean_stop);
   out.Commit();
   std::cout << "  wrote " << report_path << "\n  wrote " << out.Path() << "/log.csv\n";
   return clean_stop && backend.Outcome() == can::StopOutcome::kDisabled ? 0 : 3;
