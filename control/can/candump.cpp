@@ -297,10 +297,11 @@ void OnDrive(DriveTrack& d, const CandumpRecord& r, std::vector<DriveRow>& rows)
 
 }  // namespace
 
-DecodeResult DecodeCandump(const std::vector<CandumpRecord>& records, const DecodeOptions& opt) {
-  if (!opt.layout) throw InputError("candump decode: no bus layout");
-  const std::string& origin = opt.origin;
-  DecodeResult out;
+namespace {
+
+// The tracks of the chosen buses (all, or opt.bus): each sensor with its base id (opt.ati_base overrides), each
+// drive with its units.
+std::vector<BusTrack> MakeTracks(const DecodeOptions& opt) {
   std::vector<BusTrack> buses;
   for (const auto& e : opt.layout->buses) {
     if (!opt.bus.empty() && e.name != opt.bus && e.interface != opt.bus) continue;
@@ -326,6 +327,107 @@ DecodeResult DecodeCandump(const std::vector<CandumpRecord>& records, const Deco
     buses.push_back(std::move(b));
   }
   if (buses.empty()) throw InputError("candump decode: no bus '" + opt.bus + "' in " + opt.layout->origin);
+  return buses;
+}
+
+// A capture with no frame on any interface of the layout is an error naming what it saw.
+void RequireFramesOnTheLayout(const std::vector<CandumpRecord>& records, const std::vector<BusTrack>& buses,
+                              bool any_iface, const std::string& origin) {
+  size_t on_layout = 0;
+  for (const auto& r : records) {
+    if (any_iface || std::any_of(buses.begin(), buses.end(),
+                                 [&](const BusTrack& t) { return r.iface == t.entry->interface; }))
+      ++on_layout;
+  }
+  if (on_layout > 0) return;
+  std::string seen, want;
+  for (const auto& r : records)
+    if (seen.find(" " + r.iface + ",") == std::string::npos && seen.size() < 200) seen += " " + r.iface + ",";
+  for (const auto& t : buses) want += (want.empty() ? "" : ", ") + t.entry->interface;
+  if (!seen.empty()) seen.pop_back();
+  throw InputError(origin + ": " +
+                   (records.empty() ? std::string("no CAN frames in the capture (empty, or only comments)")
+                                    : "none of its " + std::to_string(records.size()) +
+                                          " frames is on an interface of the layout (" + want + "); seen:" +
+                                          Printable(seen, 200) + ": give --bus NAME to decode them as that bus"));
+}
+
+enum class FrameUse { kUsed, kUnknown, kError };
+
+// One frame of bus b: infrastructure (NMT, SYNC, host heartbeat, E-stop) is skipped, a sensor's or a drive's is
+// decoded (SDO configuration traffic skipped).
+FrameUse DecodeFrame(BusTrack& b, const CandumpRecord& r, const DecodeOptions& opt, DecodeResult& out) {
+  const CanFrame& f = r.frame;
+  if (f.err) return FrameUse::kError;
+  if (f.ext || f.rtr) return FrameUse::kUnknown;
+  if (f.id == canopen::kNmtId || (b.entry->sync && f.id == b.entry->sync_id) ||
+      f.id == canopen::HeartbeatId(opt.layout->host_node_id) ||
+      (b.entry->estop.present && f.id == b.entry->estop.id)) {
+    return FrameUse::kUsed;
+  }
+  for (auto& s : b.sensors) {
+    if (ati::BaseOf(f.id) == s.base) {
+      OnAti(s, r, opt.origin);
+      return FrameUse::kUsed;
+    }
+  }
+  for (auto& d : b.drives) {
+    const uint32_t n = uint32_t(d.L->node_id);
+    if (f.id == canopen::SdoServerToClientId(int(n)) || f.id == canopen::SdoClientToServerId(int(n))) {
+      return FrameUse::kUsed;  // configuration traffic
+    }
+    if (f.id == 0x080 + n || f.id == 0x700 + n || ((f.id & 0x7F) == n && f.id >= 0x180 && f.id < 0x580)) {
+      OnDrive(d, r, out.drives);
+      return FrameUse::kUsed;
+    }
+  }
+  return FrameUse::kUnknown;
+}
+
+// One sensor's force rows (with the optional tare: the mean gauges of its first tare_seconds) and its notes.
+void AddForceRows(const SensorTrack& s, const DecodeOptions& opt, DecodeResult& out) {
+  for (int i = 0; i < 6 && s.cal.Complete(); ++i)
+    for (int j = 0; j < 6; ++j)
+      if (!std::isfinite(s.cal.matrix[i][j]))
+        throw InputError(opt.origin + ": ATI " + s.name + ": the calibration matrix in the capture has a non-finite "
+                         "value (row " + std::to_string(i) + ", gauge " + std::to_string(j) +
+                         "): every force from it would be NaN");
+  out.notes.push_back(Format("ATI %s base 0x%02X: serial '%s', calibration %u, units %s/%s, counts %u/%u, %zu readings%s",
+                             s.name.c_str(), s.base, Printable(s.cal.serial, 8).c_str(), unsigned(s.cal.index),
+                             ati::ForceUnitName(s.cal.force_unit), ati::TorqueUnitName(s.cal.torque_unit),
+                             s.cal.counts_per_force, s.cal.counts_per_torque, s.raw.size(),
+                             s.cal.Complete() ? "" : " (no complete calibration in the capture)"));
+  if (s.unpaired) out.notes.push_back("ATI " + s.name + ": " + std::to_string(s.unpaired) + " unpaired reply halves skipped");
+  double bias[6] = {0, 0, 0, 0, 0, 0};
+  if (opt.tare_seconds > 0 && !s.raw.empty()) {
+    const double t0 = s.raw.front().t_s;
+    int n = 0;
+    for (const auto& raw : s.raw) {
+      if (raw.t_s - t0 > opt.tare_seconds) break;
+      for (int j = 0; j < 6; ++j) bias[j] += raw.sg[j];
+      ++n;
+    }
+    for (double& v : bias) v /= n;
+    out.notes.push_back("ATI " + s.name + ": tare from " + std::to_string(n) + " readings");
+  }
+  for (const auto& raw : s.raw) {
+    ForceRow fr;
+    fr.t_s = raw.t_s;
+    fr.foot = s.foot;
+    fr.wrench = ati::ComputeWrench(s.cal, raw.sg, bias);
+    fr.status = raw.status;
+    fr.line = raw.line;
+    out.forces.push_back(fr);
+  }
+}
+
+}  // namespace
+
+DecodeResult DecodeCandump(const std::vector<CandumpRecord>& records, const DecodeOptions& opt) {
+  if (!opt.layout) throw InputError("candump decode: no bus layout");
+  const std::string& origin = opt.origin;
+  DecodeResult out;
+  std::vector<BusTrack> buses = MakeTracks(opt);
   // With one bus chosen and no line on its interface, decode every line against it.
   bool any_iface = false;
   if (buses.size() == 1) {
@@ -336,112 +438,23 @@ DecodeResult DecodeCandump(const std::vector<CandumpRecord>& records, const Deco
                           buses[0].entry->name);
     }
   }
-  size_t unknown = 0, errors = 0, on_layout = 0, backwards = 0;
+  size_t unknown = 0, errors = 0, backwards = 0;
   int first_backwards_line = 0;
   for (size_t i = 1; i < records.size(); ++i) {
     if (records[i].frame.t_s < records[i - 1].frame.t_s && backwards++ == 0) first_backwards_line = records[i].line;
   }
-  for (const auto& r : records) {
-    if (any_iface || std::any_of(buses.begin(), buses.end(),
-                                 [&](const BusTrack& t) { return r.iface == t.entry->interface; }))
-      ++on_layout;
-  }
-  if (on_layout == 0) {
-    std::string seen, want;
-    for (const auto& r : records)
-      if (seen.find(" " + r.iface + ",") == std::string::npos && seen.size() < 200) seen += " " + r.iface + ",";
-    for (const auto& t : buses) want += (want.empty() ? "" : ", ") + t.entry->interface;
-    if (!seen.empty()) seen.pop_back();
-    throw InputError(origin + ": " +
-                     (records.empty() ? std::string("no CAN frames in the capture (empty, or only comments)")
-                                      : "none of its " + std::to_string(records.size()) +
-                                            " frames is on an interface of the layout (" + want + "); seen:" +
-                                            Printable(seen, 200) + ": give --bus NAME to decode them as that bus"));
-  }
+  RequireFramesOnTheLayout(records, buses, any_iface, origin);
   for (const auto& r : records) {
     BusTrack* b = nullptr;
     for (auto& t : buses) {
       if (any_iface || r.iface == t.entry->interface) b = &t;
     }
-    if (!b) {
-      ++unknown;
-      continue;
-    }
-    const CanFrame& f = r.frame;
-    if (f.err) {
-      ++errors;
-      continue;
-    }
-    if (f.ext || f.rtr) {
-      ++unknown;
-      continue;
-    }
-    // Infrastructure: NMT, SYNC, the host's heartbeat. Nothing to decode.
-    if (f.id == canopen::kNmtId || (b->entry->sync && f.id == b->entry->sync_id) ||
-        f.id == canopen::HeartbeatId(opt.layout->host_node_id) ||
-        (b->entry->estop.present && f.id == b->entry->estop.id)) {
-      continue;
-    }
-    bool used = false;
-    for (auto& s : b->sensors) {
-      if (ati::BaseOf(f.id) == s.base) {
-        OnAti(s, r, origin);
-        used = true;
-        break;
-      }
-    }
-    if (used) continue;
-    for (auto& d : b->drives) {
-      const uint32_t n = uint32_t(d.L->node_id);
-      if (f.id == canopen::SdoServerToClientId(int(n)) || f.id == canopen::SdoClientToServerId(int(n))) {
-        used = true;  // configuration traffic
-        break;
-      }
-      if (f.id == 0x080 + n || f.id == 0x700 + n || ((f.id & 0x7F) == n && f.id >= 0x180 && f.id < 0x580)) {
-        OnDrive(d, r, out.drives);
-        used = true;
-        break;
-      }
-    }
-    if (!used) ++unknown;
+    const FrameUse use = b ? DecodeFrame(*b, r, opt, out) : FrameUse::kUnknown;
+    if (use == FrameUse::kUnknown) ++unknown;
+    if (use == FrameUse::kError) ++errors;
   }
-  // Force rows, with the optional tare.
-  for (auto& b : buses) {
-    for (auto& s : b.sensors) {
-      for (int i = 0; i < 6 && s.cal.Complete(); ++i)
-        for (int j = 0; j < 6; ++j)
-          if (!std::isfinite(s.cal.matrix[i][j]))
-            throw InputError(origin + ": ATI " + s.name + ": the calibration matrix in the capture has a non-finite "
-                             "value (row " + std::to_string(i) + ", gauge " + std::to_string(j) +
-                             "): every force from it would be NaN");
-      out.notes.push_back(Format("ATI %s base 0x%02X: serial '%s', calibration %u, units %s/%s, counts %u/%u, %zu readings%s",
-                                 s.name.c_str(), s.base, Printable(s.cal.serial, 8).c_str(), unsigned(s.cal.index),
-                                 ati::ForceUnitName(s.cal.force_unit), ati::TorqueUnitName(s.cal.torque_unit),
-                                 s.cal.counts_per_force, s.cal.counts_per_torque, s.raw.size(),
-                                 s.cal.Complete() ? "" : " (no complete calibration in the capture)"));
-      if (s.unpaired) out.notes.push_back("ATI " + s.name + ": " + std::to_string(s.unpaired) + " unpaired reply halves skipped");
-      double bias[6] = {0, 0, 0, 0, 0, 0};
-      if (opt.tare_seconds > 0 && !s.raw.empty()) {
-        const double t0 = s.raw.front().t_s;
-        int n = 0;
-        for (const auto& raw : s.raw) {
-          if (raw.t_s - t0 > opt.tare_seconds) break;
-          for (int j = 0; j < 6; ++j) bias[j] += raw.sg[j];
-          ++n;
-        }
-        for (double& v : bias) v /= n;
-        out.notes.push_back("ATI " + s.name + ": tare from " + std::to_string(n) + " readings");
-      }
-      for (const auto& raw : s.raw) {
-        ForceRow fr;
-        fr.t_s = raw.t_s;
-        fr.foot = s.foot;
-        fr.wrench = ati::ComputeWrench(s.cal, raw.sg, bias);
-        fr.status = raw.status;
-        fr.line = raw.line;
-        out.forces.push_back(fr);
-      }
-    }
+  for (const auto& b : buses) {
+    for (const auto& s : b.sensors) AddForceRows(s, opt, out);
   }
   std::stable_sort(out.forces.begin(), out.forces.end(),
                    [](const ForceRow& a, const ForceRow& b) { return a.t_s < b.t_s; });
