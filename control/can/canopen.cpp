@@ -358,87 +358,98 @@ bool SdoClient::OnFrame(const CanFrame& f, double now_s) {
     return true;
   }
   const bool addressed = GetU16LE(f.data + 1) == index_ && f.data[3] == sub_;
+  bool fits = true;
   switch (phase_) {
-    case Phase::kDownloadInit:
-      if (scs != 3 || !addressed) break;
-      if (size_ <= 4) {
-        status_ = SdoStatus::kDone;
-        phase_ = Phase::kNone;
-      } else {
-        phase_ = Phase::kDownloadSeg;
-        QueueNextDownloadSegment();
-      }
-      return true;
-    case Phase::kDownloadSeg: {
-      if (scs != 1) break;
-      const bool t = (cmd & 0x10) != 0;
-      if (t != toggle_) {
-        Abort(abort::kToggleBit, SdoStatus::kError);
-        return true;
-      }
-      if (last_segment_sent_) {
-        status_ = SdoStatus::kDone;
-        phase_ = Phase::kNone;
-      } else {
-        toggle_ = !toggle_;
-        QueueNextDownloadSegment();
-      }
-      return true;
-    }
-    case Phase::kUploadInit: {
-      if (scs != 2 || !addressed) break;
-      const bool e = (cmd & 0x02) != 0, s = (cmd & 0x01) != 0;
-      if (e) {
-        const size_t n = s ? 4 - ((cmd >> 2) & 0x3) : 4;
-        std::memcpy(buf_, f.data + 4, n);
-        size_ = n;
-        status_ = SdoStatus::kDone;
-        phase_ = Phase::kNone;
-        return true;
-      }
-      expected_ = s ? GetU32LE(f.data + 4) : 0;
-      if (expected_ > kMaxBytes) {
-        Abort(abort::kOutOfMemory, SdoStatus::kError);
-        return true;
-      }
-      phase_ = Phase::kUploadSeg;
-      toggle_ = false;
-      Queue(SdoFrame(node_, 0x60, 0, 0));
-      out_.data[1] = out_.data[2] = out_.data[3] = 0;
-      return true;
-    }
-    case Phase::kUploadSeg: {
-      if (scs != 0) break;
-      const bool t = (cmd & 0x10) != 0;
-      if (t != toggle_) {
-        Abort(abort::kToggleBit, SdoStatus::kError);
-        return true;
-      }
-      const size_t n = 7 - ((cmd >> 1) & 0x7);
-      if (size_ + n > kMaxBytes) {
-        Abort(abort::kOutOfMemory, SdoStatus::kError);
-        return true;
-      }
-      std::memcpy(buf_ + size_, f.data + 1, n);
-      size_ += n;
-      if (cmd & 0x01) {
-        if (expected_ && size_ != expected_) {
-          Abort(abort::kLengthMismatch, SdoStatus::kError);
-          return true;
-        }
-        status_ = SdoStatus::kDone;
-        phase_ = Phase::kNone;
-      } else {
-        toggle_ = !toggle_;
-        Queue(SdoFrame(node_, uint8_t(0x60 | (toggle_ ? 0x10 : 0)), 0, 0));
-        out_.data[1] = out_.data[2] = out_.data[3] = 0;
-      }
-      return true;
-    }
-    case Phase::kNone:
-      return true;
+    case Phase::kDownloadInit: fits = scs == 3 && addressed && OnDownloadInitReply(); break;
+    case Phase::kDownloadSeg: fits = scs == 1 && OnDownloadSegmentReply(cmd); break;
+    case Phase::kUploadInit: fits = scs == 2 && addressed && OnUploadInitReply(f); break;
+    case Phase::kUploadSeg: fits = scs == 0 && OnUploadSegment(f); break;
+    case Phase::kNone: break;
   }
-  Abort(abort::kCommandSpecifier, SdoStatus::kError);
+  // A reply that does not fit the transfer.
+  if (!fits) Abort(abort::kCommandSpecifier, SdoStatus::kError);
+  return true;
+}
+
+void SdoClient::Finish() {
+  status_ = SdoStatus::kDone;
+  phase_ = Phase::kNone;
+}
+
+// Initiate download confirmed: expedited transfers are done, segmented ones send their first segment.
+bool SdoClient::OnDownloadInitReply() {
+  if (size_ <= 4) {
+    Finish();
+  } else {
+    phase_ = Phase::kDownloadSeg;
+    QueueNextDownloadSegment();
+  }
+  return true;
+}
+
+// A download segment confirmed (its toggle bit must match): the next one, or done after the last.
+bool SdoClient::OnDownloadSegmentReply(uint8_t cmd) {
+  const bool t = (cmd & 0x10) != 0;
+  if (t != toggle_) {
+    Abort(abort::kToggleBit, SdoStatus::kError);
+  } else if (last_segment_sent_) {
+    Finish();
+  } else {
+    toggle_ = !toggle_;
+    QueueNextDownloadSegment();
+  }
+  return true;
+}
+
+// Initiate upload answered: an expedited value (done), or the size of a segmented one (request the first segment).
+bool SdoClient::OnUploadInitReply(const CanFrame& f) {
+  const uint8_t cmd = f.data[0];
+  const bool e = (cmd & 0x02) != 0, s = (cmd & 0x01) != 0;
+  if (e) {
+    const size_t n = s ? 4 - ((cmd >> 2) & 0x3) : 4;
+    std::memcpy(buf_, f.data + 4, n);
+    size_ = n;
+    Finish();
+    return true;
+  }
+  expected_ = s ? GetU32LE(f.data + 4) : 0;
+  if (expected_ > kMaxBytes) {
+    Abort(abort::kOutOfMemory, SdoStatus::kError);
+    return true;
+  }
+  phase_ = Phase::kUploadSeg;
+  toggle_ = false;
+  Queue(SdoFrame(node_, 0x60, 0, 0));
+  out_.data[1] = out_.data[2] = out_.data[3] = 0;
+  return true;
+}
+
+// An upload segment (its toggle bit must match; the total within kMaxBytes and, at the last, the size announced).
+bool SdoClient::OnUploadSegment(const CanFrame& f) {
+  const uint8_t cmd = f.data[0];
+  const bool t = (cmd & 0x10) != 0;
+  if (t != toggle_) {
+    Abort(abort::kToggleBit, SdoStatus::kError);
+    return true;
+  }
+  const size_t n = 7 - ((cmd >> 1) & 0x7);
+  if (size_ + n > kMaxBytes) {
+    Abort(abort::kOutOfMemory, SdoStatus::kError);
+    return true;
+  }
+  std::memcpy(buf_ + size_, f.data + 1, n);
+  size_ += n;
+  if (cmd & 0x01) {
+    if (expected_ && size_ != expected_) {
+      Abort(abort::kLengthMismatch, SdoStatus::kError);
+      return true;
+    }
+    Finish();
+  } else {
+    toggle_ = !toggle_;
+    Queue(SdoFrame(node_, uint8_t(0x60 | (toggle_ ? 0x10 : 0)), 0, 0));
+    out_.data[1] = out_.data[2] = out_.data[3] = 0;
+  }
   return true;
 }
 

@@ -147,6 +147,12 @@ class SdoClient {
   void Queue(const CanFrame& f);
   void Abort(uint32_t code, SdoStatus status);
   void QueueNextDownloadSegment();
+  void Finish();
+  // OnFrame's steps, one per transfer phase: false if the reply does not fit it.
+  bool OnDownloadInitReply();
+  bool OnDownloadSegmentReply(uint8_t cmd);
+  bool OnUploadInitReply(const CanFrame& f);
+  bool OnUploadSegment(const CanFrame& f);
 
   int node_ = 1;
   double timeout_s_ = 0.05;

@@ -230,117 +230,123 @@ uint32_t SimDrive::Write(uint16_t index, uint8_t sub, const uint8_t* data, size_
 
 void SimDrive::OnSdo(const CanFrame& f, MemoryBus& bus) {
   if (f.dlc != 8) return;
-  const uint8_t cmd = f.data[0];
-  const uint8_t ccs = cmd >> 5;
-  const uint16_t index = GetU16LE(f.data + 1);
-  const uint8_t sub = f.data[3];
+  const uint8_t ccs = f.data[0] >> 5;
   CanFrame r;
   r.id = canopen::SdoServerToClientId(config_.node_id);
   r.dlc = 8;
   switch (ccs) {
-    case 1: {  // initiate download
-      const bool e = cmd & 0x02, s = cmd & 0x01;
-      if (e) {
-        const size_t n = s ? 4 - ((cmd >> 2) & 0x3) : 4;
-        if (uint32_t code = Write(index, sub, f.data + 4, n)) {
-          SdoAbort(bus, index, sub, code);
-          return;
-        }
-      } else {
-        auto it = od_.find(Key(index, sub));
-        auto inj = sdo_aborts_.find(Key(index, sub));
-        uint32_t code = inj != sdo_aborts_.end() ? inj->second : 0;
-        if (!code && it == od_.end()) code = od_.count(Key(index, 0)) ? ab::kNoSubIndex : ab::kNoObject;
-        if (!code && it->second.access == Access::kRo) code = ab::kReadOnly;
-        if (!code && it->second.size != 0) code = ab::kLengthMismatch;
-        if (code) {
-          SdoAbort(bus, index, sub, code);
-          return;
-        }
-        seg_ = Seg::kDownload;
-        seg_index_ = index;
-        seg_sub_ = sub;
-        seg_buf_.clear();
-        seg_toggle_ = false;
-      }
-      r.data[0] = 0x60;
-      PutU16LE(r.data + 1, index);
-      r.data[3] = sub;
-      Send(bus, r);
-      return;
-    }
-    case 0: {  // download segment
-      const bool t = cmd & 0x10;
-      if (!SegmentInOrder(bus, Seg::kDownload, t)) return;
-      const size_t n = 7 - ((cmd >> 1) & 0x7);
-      seg_buf_.append(reinterpret_cast<const char*>(f.data + 1), n);
-      r.data[0] = uint8_t(0x20 | (t ? 0x10 : 0));
-      if (cmd & 0x01) {
-        seg_ = Seg::kNone;
-        if (uint32_t code = Write(seg_index_, seg_sub_, reinterpret_cast<const uint8_t*>(seg_buf_.data()),
-                                  seg_buf_.size())) {
-          SdoAbort(bus, seg_index_, seg_sub_, code);
-          return;
-        }
-      }
-      seg_toggle_ = !seg_toggle_;
-      Send(bus, r);
-      return;
-    }
-    case 2: {  // initiate upload
-      if (uint32_t code = CheckRead(index, sub)) {
-        SdoAbort(bus, index, sub, code);
-        return;
-      }
-      // Refresh the dynamic objects.
-      od_[Key(0x6041, 0)].value = Statusword();
-      od_[Key(0x6061, 0)].value = od_[Key(0x6060, 0)].value;
-      od_[Key(0x6064, 0)].value = uint32_t(int32_t(std::lround(x_)));
-      od_[Key(0x606C, 0)].value = uint32_t(int32_t(std::lround(v_)));
-      od_[Key(0x60FD, 0)].value = digital_inputs_;
-      const Entry& e = od_[Key(index, sub)];
-      PutU16LE(r.data + 1, index);
-      r.data[3] = sub;
-      if (e.size != 0 && e.size <= 4) {
-        r.data[0] = uint8_t(0x43 | ((4 - e.size) << 2));
-        PutU32LE(r.data + 4, e.value);
-      } else if (e.size == 0 && e.text.size() <= 4 && !e.text.empty()) {
-        r.data[0] = uint8_t(0x43 | ((4 - e.text.size()) << 2));
-        std::memcpy(r.data + 4, e.text.data(), e.text.size());
-      } else {
-        r.data[0] = 0x41;
-        PutU32LE(r.data + 4, uint32_t(e.text.size()));
-        seg_ = Seg::kUpload;
-        seg_index_ = index;
-        seg_sub_ = sub;
-        seg_buf_ = e.text;
-        seg_off_ = 0;
-        seg_toggle_ = false;
-      }
-      Send(bus, r);
-      return;
-    }
-    case 3: {  // upload segment
-      const bool t = cmd & 0x10;
-      if (!SegmentInOrder(bus, Seg::kUpload, t)) return;
-      const size_t left = seg_buf_.size() - seg_off_;
-      const size_t n = left < 7 ? left : 7;
-      const bool last = seg_off_ + n >= seg_buf_.size();
-      r.data[0] = uint8_t((t ? 0x10 : 0) | ((7 - n) << 1) | (last ? 1 : 0));
-      std::memcpy(r.data + 1, seg_buf_.data() + seg_off_, n);
-      seg_off_ += n;
-      seg_toggle_ = !seg_toggle_;
-      if (last) seg_ = Seg::kNone;
-      Send(bus, r);
-      return;
-    }
-    case 4:  // abort from the client
-      seg_ = Seg::kNone;
-      return;
-    default:
-      SdoAbort(bus, index, sub, ab::kCommandSpecifier);
-      return;
+    case 1: OnSdoInitiateDownload(f, r, bus); return;
+    case 0: OnSdoDownloadSegment(f, r, bus); return;
+    case 2: OnSdoInitiateUpload(f, r, bus); return;
+    case 3: OnSdoUploadSegment(f, r, bus); return;
+    case 4: seg_ = Seg::kNone; return;  // abort from the client
+    default: SdoAbort(bus, GetU16LE(f.data + 1), f.data[3], ab::kCommandSpecifier); return;
   }
+}
+
+// Initiate download: an expedited write, or the start of a segmented one (the object must take a string).
+void SimDrive::OnSdoInitiateDownload(const CanFrame& f, CanFrame& r, MemoryBus& bus) {
+  const uint8_t cmd = f.data[0];
+  const uint16_t index = GetU16LE(f.data + 1);
+  const uint8_t sub = f.data[3];
+  const bool e = cmd & 0x02, s = cmd & 0x01;
+  if (e) {
+    const size_t n = s ? 4 - ((cmd >> 2) & 0x3) : 4;
+    if (uint32_t code = Write(index, sub, f.data + 4, n)) {
+      SdoAbort(bus, index, sub, code);
+      return;
+    }
+  } else {
+    auto it = od_.find(Key(index, sub));
+    auto inj = sdo_aborts_.find(Key(index, sub));
+    uint32_t code = inj != sdo_aborts_.end() ? inj->second : 0;
+    if (!code && it == od_.end()) code = od_.count(Key(index, 0)) ? ab::kNoSubIndex : ab::kNoObject;
+    if (!code && it->second.access == Access::kRo) code = ab::kReadOnly;
+    if (!code && it->second.size != 0) code = ab::kLengthMismatch;
+    if (code) {
+      SdoAbort(bus, index, sub, code);
+      return;
+    }
+    seg_ = Seg::kDownload;
+    seg_index_ = index;
+    seg_sub_ = sub;
+    seg_buf_.clear();
+    seg_toggle_ = false;
+  }
+  r.data[0] = 0x60;
+  PutU16LE(r.data + 1, index);
+  r.data[3] = sub;
+  Send(bus, r);
+}
+
+// A download segment: appended; at the last, the whole value written.
+void SimDrive::OnSdoDownloadSegment(const CanFrame& f, CanFrame& r, MemoryBus& bus) {
+  const uint8_t cmd = f.data[0];
+  const bool t = cmd & 0x10;
+  if (!SegmentInOrder(bus, Seg::kDownload, t)) return;
+  const size_t n = 7 - ((cmd >> 1) & 0x7);
+  seg_buf_.append(reinterpret_cast<const char*>(f.data + 1), n);
+  r.data[0] = uint8_t(0x20 | (t ? 0x10 : 0));
+  if (cmd & 0x01) {
+    seg_ = Seg::kNone;
+    if (uint32_t code = Write(seg_index_, seg_sub_, reinterpret_cast<const uint8_t*>(seg_buf_.data()),
+                              seg_buf_.size())) {
+      SdoAbort(bus, seg_index_, seg_sub_, code);
+      return;
+    }
+  }
+  seg_toggle_ = !seg_toggle_;
+  Send(bus, r);
+}
+
+// Initiate upload: the dynamic objects refreshed, then an expedited value or the size of a segmented one.
+void SimDrive::OnSdoInitiateUpload(const CanFrame& f, CanFrame& r, MemoryBus& bus) {
+  const uint16_t index = GetU16LE(f.data + 1);
+  const uint8_t sub = f.data[3];
+  if (uint32_t code = CheckRead(index, sub)) {
+    SdoAbort(bus, index, sub, code);
+    return;
+  }
+  od_[Key(0x6041, 0)].value = Statusword();
+  od_[Key(0x6061, 0)].value = od_[Key(0x6060, 0)].value;
+  od_[Key(0x6064, 0)].value = uint32_t(int32_t(std::lround(x_)));
+  od_[Key(0x606C, 0)].value = uint32_t(int32_t(std::lround(v_)));
+  od_[Key(0x60FD, 0)].value = digital_inputs_;
+  const Entry& e = od_[Key(index, sub)];
+  PutU16LE(r.data + 1, index);
+  r.data[3] = sub;
+  if (e.size != 0 && e.size <= 4) {
+    r.data[0] = uint8_t(0x43 | ((4 - e.size) << 2));
+    PutU32LE(r.data + 4, e.value);
+  } else if (e.size == 0 && e.text.size() <= 4 && !e.text.empty()) {
+    r.data[0] = uint8_t(0x43 | ((4 - e.text.size()) << 2));
+    std::memcpy(r.data + 4, e.text.data(), e.text.size());
+  } else {
+    r.data[0] = 0x41;
+    PutU32LE(r.data + 4, uint32_t(e.text.size()));
+    seg_ = Seg::kUpload;
+    seg_index_ = index;
+    seg_sub_ = sub;
+    seg_buf_ = e.text;
+    seg_off_ = 0;
+    seg_toggle_ = false;
+  }
+  Send(bus, r);
+}
+
+// An upload segment: the next up-to-7 bytes, the last flagged.
+void SimDrive::OnSdoUploadSegment(const CanFrame& f, CanFrame& r, MemoryBus& bus) {
+  const bool t = f.data[0] & 0x10;
+  if (!SegmentInOrder(bus, Seg::kUpload, t)) return;
+  const size_t left = seg_buf_.size() - seg_off_;
+  const size_t n = left < 7 ? left : 7;
+  const bool last = seg_off_ + n >= seg_buf_.size();
+  r.data[0] = uint8_t((t ? 0x10 : 0) | ((7 - n) << 1) | (last ? 1 : 0));
+  std::memcpy(r.data + 1, seg_buf_.data() + seg_off_, n);
+  seg_off_ += n;
+  seg_toggle_ = !seg_toggle_;
+  if (last) seg_ = Seg::kNone;
+  Send(bus, r);
 }
 
 // ---- CiA 402 state machine ----

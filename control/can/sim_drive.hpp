@@ -87,6 +87,11 @@ class SimDrive : public SimDevice {
   enum class Seg : uint8_t { kNone, kDownload, kUpload };
   bool SegmentInOrder(MemoryBus& bus, Seg expected, bool toggle);
   void OnSdo(const CanFrame& f, MemoryBus& bus);
+  // OnSdo's steps, one per client command.
+  void OnSdoInitiateDownload(const CanFrame& f, CanFrame& r, MemoryBus& bus);
+  void OnSdoDownloadSegment(const CanFrame& f, CanFrame& r, MemoryBus& bus);
+  void OnSdoInitiateUpload(const CanFrame& f, CanFrame& r, MemoryBus& bus);
+  void OnSdoUploadSegment(const CanFrame& f, CanFrame& r, MemoryBus& bus);
   // Validate and perform an SDO write of `n` bytes. Returns 0 or an abort code.
   uint32_t Write(uint16_t index, uint8_t sub, const uint8_t* data, size_t n);
   uint32_t CheckRead(uint16_t index, uint8_t sub) const;
