@@ -288,29 +288,26 @@ TEST(RigIoFault, TareWithSomeoneOnThePlatformFails) {
   EXPECT_FALSE(enabled);
 }
 
-TEST(RigIoFault, AtiSilentAtStartup) {
+// A device that spoils the start-up: it fails with the fault named, and nothing is ever enabled.
+void ExpectStartupFails(const std::function<void(World&)>& spoil, FaultCode want, const char* source) {
   World w;
-  w.ati_l.SetSilent(true);
+  spoil(w);
   EXPECT_FALSE(w.StartUp());
-  EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kAtiStartupFailed, "left_ft")) << w.rig->Faults().Summary();
+  EXPECT_TRUE(w.rig->Faults().Has(want, source)) << w.rig->Faults().Summary();
   EXPECT_FALSE(w.ever_enabled);
+}
+
+TEST(RigIoFault, AtiSilentAtStartup) {
+  ExpectStartupFails([](World& w) { w.ati_l.SetSilent(true); }, FaultCode::kAtiStartupFailed, "left_ft");
 }
 
 // The E-stop gates the enable: pressed, or silent, before the drives run, the start-up fails with it named.
 TEST(RigIoFault, EstopPressedBeforeEnableNeverEnables) {
-  World w;
-  w.estop.SetPressed(true);
-  EXPECT_FALSE(w.StartUp());
-  EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kEstopPressed));
-  EXPECT_FALSE(w.ever_enabled);
+  ExpectStartupFails([](World& w) { w.estop.SetPressed(true); }, FaultCode::kEstopPressed, "estop");
 }
 
 TEST(RigIoFault, EstopSilentBeforeEnableNeverEnables) {
-  World w;
-  w.estop.SetSilent(true);
-  EXPECT_FALSE(w.StartUp());
-  EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kEstopHeartbeatLost, "estop")) << w.rig->Faults().Summary();
-  EXPECT_FALSE(w.ever_enabled);
+  ExpectStartupFails([](World& w) { w.estop.SetSilent(true); }, FaultCode::kEstopHeartbeatLost, "estop");
 }
 
 TEST(RigIoFault, OverBudgetLayoutIsRefused) {
