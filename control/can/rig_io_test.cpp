@@ -1,7 +1,11 @@
 // End-to-end tests of the rig's CAN I/O on the default layout: two memory buses with 4 simulated CiA 402
 // drives, 2 simulated ATI sensors and the E-stop receiver. Full start-up, 10 s of 1 kHz cycles with a
-// stand-in controller (sine velocity commands, a moving wrench), and every fault path ending in a named
-// reason and the ordered stop (or, before enabling, a failed start-up with nothing enabled).
+// stand-in controller (sine velocity commands, a moving wrench), every I/O fault path ending in a named fault
+// while RigIo keeps running (the supervisor judges; can_backend_test runs each path into its safe stop), the
+// shutdown sequence on request, and, before enabling, a failed start-up with nothing enabled.
+// What the supervisor judges from the readings (sensor age and range, limit switches, the E-stop while running) is
+// reported here as readings, not as faults; each rule trips in can_backend_test (CanBackendFault.*) and in
+// control/core's supervisor tests.
 #include "control/can/rig_io.hpp"
 
 #include <gtest/gtest.h>
@@ -52,7 +56,8 @@ struct World {
     rig = std::make_unique<RigIo>(layout, sim.Buses(), o);
   }
   cia402::SimDrive& d(int i) {
-    return sim.Drive(i < 2 ? Foot::kRight : Foot::kLeft, i % 2 == 0 ? AxisId::kX : AxisId::kZ);
+    const RigAxis a = RigAxisFromOrdinal(std::size_t(i));
+    return sim.Drive(a.foot, a.axis);
   }
   void Step() {
     t += 0.001;
@@ -82,7 +87,7 @@ struct World {
   // Run with a constant command on every axis.
   void RunCommanded(double v, double s) {
     RigIoCommands c;
-    for (auto& f : c.v_drive_mps) f[0] = f[1] = v;
+    for (RigAxis a : kRigAxes) c.v_drive_mps[a] = v;
     rig->SetCommands(c);
     RunUntil([] { return false; }, s);
   }
@@ -123,10 +128,11 @@ TEST(RigIo, FullStartupOfFourDrivesTwoSensorsAndSync) {
       << report[2];
   // Tared: the bias is the sensors' zero offset, and the unloaded wrench reads zero.
   const auto& in = w.rig->Inputs();
-  ASSERT_TRUE(in.foot[0].force.valid);
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(in.foot[0].force.wrench[i], 0.0, 1e-9);
-  EXPECT_TRUE(in.estop_ok);
-  EXPECT_TRUE(in.foot[1].axis[1].present);
+  ASSERT_TRUE(in.foot[Foot::kRight].force.valid);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(in.foot[Foot::kRight].force.wrench[i], 0.0, 1e-9);
+  EXPECT_FALSE(in.estop_pressed);
+  EXPECT_GT(in.estop_last_s, w.t - 0.2);  // the E-stop's heartbeat, 10 Hz
+  EXPECT_TRUE(in.foot[Foot::kLeft].axis[Axis::kZ].present);
   // The SocketCAN filter list of the right bus: 2 drives x (sdo, hb, emcy, 2 tpdo) + 16 ATI ids + E-stop.
   EXPECT_EQ(w.rig->RxIds(0).size(), 2u * 5u + 16u + 1u);
   std::printf("start-up took %.3f s of bus time\n", w.t);
@@ -139,43 +145,42 @@ TEST(RigIo, TenSecondsAtOneKilohertzFollowSinesAndDecodeWrenches) {
   const double bound = A * om * (tau + delay) + 1e-4;  // first-order lag + transport delay on a sine
   const double t0 = w.t;
   double worst_v = 0, worst_f = 0;
-  double x_cmd[2][2] = {}, x0[2][2];
-  for (int f = 0; f < 2; ++f) {
-    for (int a = 0; a < 2; ++a) x0[f][a] = w.rig->Inputs().foot[f].axis[a].drive.position_m;
-  }
-  uint64_t readings = 0, seq[2] = {w.rig->Inputs().foot[0].force.seq, w.rig->Inputs().foot[1].force.seq};
+  PerRigAxis<double> x_cmd, x0;
+  for (RigAxis a : kRigAxes) x0[a] = w.rig->Inputs().foot[a.foot].axis[a.axis].drive.position_m;
+  uint64_t readings = 0;
+  PerFoot<uint64_t> seq;
+  for (Foot f : kFeet) seq[f] = w.rig->Inputs().foot[f].force.seq;
   const auto wall0 = std::chrono::steady_clock::now();
   for (int k = 0; k < 10000; ++k) {
     const double tk = w.t + 0.001 - t0;
     RigIoCommands c;
-    for (int f = 0; f < 2; ++f) {
-      for (int a = 0; a < 2; ++a) c.v_drive_mps[f][a] = A * std::sin(om * tk + 0.7 * (2 * f + a));
-    }
+    for (RigAxis a : kRigAxes) c.v_drive_mps[a] = A * std::sin(om * tk + 0.7 * double(a.Ordinal()));
     w.rig->SetCommands(c);
-    const ati::Wrench wr[2] = {
+    const PerFoot<ati::Wrench> wr{{{
         {20 * std::sin(3 * tk), -10 * std::cos(2 * tk), 600 + 300 * std::sin(2 * kPi * 1.3 * tk), 2 * std::sin(tk),
          -3 * std::sin(5 * tk), 0.5 * std::cos(tk)},
-        {-15 * std::sin(2 * tk), 5.0, 450 + 350 * std::cos(2 * kPi * 0.9 * tk), -1.0, 1.5 * std::cos(tk), 0.0}};
-    w.ati_r.SetWrench(wr[0]);
-    w.ati_l.SetWrench(wr[1]);
+        {-15 * std::sin(2 * tk), 5.0, 450 + 350 * std::cos(2 * kPi * 0.9 * tk), -1.0, 1.5 * std::cos(tk), 0.0}}}};
+    w.ati_r.SetWrench(wr[Foot::kRight]);
+    w.ati_l.SetWrench(wr[Foot::kLeft]);
     w.Step();
     const auto& in = w.rig->Inputs();
-    for (int f = 0; f < 2; ++f) {
-      for (int a = 0; a < 2; ++a) {
-        x_cmd[f][a] += in.foot[f].axis[a].v_cmd_mps * 0.001;
-        if (tk > 0.1) {
-          // the velocity the drive shows now answers the command of ~2.5 ms ago through the lag
-          worst_v = std::fmax(worst_v, std::fabs(in.foot[f].axis[a].drive.velocity_from_position_mps -
-                                                 A * std::sin(om * (tk - 0.0025) + 0.7 * (2 * f + a))));
-        }
+    for (RigAxis a : kRigAxes) {
+      const AxisIo& io = in.foot[a.foot].axis[a.axis];
+      x_cmd[a] += io.v_cmd_mps * 0.001;
+      if (tk > 0.1) {
+        // the velocity the drive shows now answers the command of ~2.5 ms ago through the lag
+        worst_v = std::fmax(worst_v, std::fabs(io.drive.velocity_from_position_mps -
+                                               A * std::sin(om * (tk - 0.0025) + 0.7 * double(a.Ordinal()))));
       }
+    }
+    for (Foot f : kFeet) {
       if (in.foot[f].force.seq != seq[f]) {
         seq[f] = in.foot[f].force.seq;
         ++readings;
-        const ati::Calibration& cal = f == 0 ? w.ati_r.Config().cal : w.ati_l.Config().cal;
+        const ati::Calibration& cal = f == Foot::kRight ? w.ati_r.Config().cal : w.ati_l.Config().cal;
         for (int i = 0; i < 6; ++i) {
           const double err = std::fabs(in.foot[f].force.wrench[i] - wr[f][i]);
-          EXPECT_LE(err, QuantBound(cal, i)) << "foot " << f << " axis " << i << " at " << tk;
+          EXPECT_LE(err, QuantBound(cal, i)) << "foot " << FootName(f) << " axis " << i << " at " << tk;
           worst_f = std::fmax(worst_f, err / QuantBound(cal, i));
         }
       }
@@ -187,12 +192,10 @@ TEST(RigIo, TenSecondsAtOneKilohertzFollowSinesAndDecodeWrenches) {
   EXPECT_LT(worst_v, bound);
   // Both sensors polled every 2nd cycle: 2 x 5000 readings in 10 s.
   EXPECT_EQ(readings, 10000u);
-  for (int f = 0; f < 2; ++f) {
-    for (int a = 0; a < 2; ++a) {
-      const double moved = w.rig->Inputs().foot[f].axis[a].drive.position_m - x0[f][a];
-      // Position follows the integral of the command within the lag (A (tau + delay) at most).
-      EXPECT_NEAR(moved, x_cmd[f][a], A * (tau + delay) + 1e-4) << f << a;
-    }
+  for (RigAxis a : kRigAxes) {
+    const double moved = w.rig->Inputs().foot[a.foot].axis[a.axis].drive.position_m - x0[a];
+    // Position follows the integral of the command within the lag (A (tau + delay) at most).
+    EXPECT_NEAR(moved, x_cmd[a], A * (tau + delay) + 1e-4) << RigAxisName(a);
   }
   std::printf("10 s of 1 kHz cycles: %.3f s wall, worst |v - v_cmd| %.5f m/s (bound %.5f), worst wrench error "
               "%.2f of the quantisation bound\n",
@@ -285,20 +288,26 @@ TEST(RigIoFault, TareWithSomeoneOnThePlatformFails) {
   EXPECT_FALSE(enabled);
 }
 
-TEST(RigIoFault, AtiSilentAtStartup) {
+// A device that spoils the start-up: it fails with the fault named, and nothing is ever enabled.
+void ExpectStartupFails(const std::function<void(World&)>& spoil, FaultCode want, const char* source) {
   World w;
-  w.ati_l.SetSilent(true);
+  spoil(w);
   EXPECT_FALSE(w.StartUp());
-  EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kAtiStartupFailed, "left_ft")) << w.rig->Faults().Summary();
+  EXPECT_TRUE(w.rig->Faults().Has(want, source)) << w.rig->Faults().Summary();
   EXPECT_FALSE(w.ever_enabled);
 }
 
+TEST(RigIoFault, AtiSilentAtStartup) {
+  ExpectStartupFails([](World& w) { w.ati_l.SetSilent(true); }, FaultCode::kAtiStartupFailed, "left_ft");
+}
+
+// The E-stop gates the enable: pressed, or silent, before the drives run, the start-up fails with it named.
 TEST(RigIoFault, EstopPressedBeforeEnableNeverEnables) {
-  World w;
-  w.estop.SetPressed(true);
-  EXPECT_FALSE(w.StartUp());
-  EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kEstopPressed));
-  EXPECT_FALSE(w.ever_enabled);
+  ExpectStartupFails([](World& w) { w.estop.SetPressed(true); }, FaultCode::kEstopPressed, "estop");
+}
+
+TEST(RigIoFault, EstopSilentBeforeEnableNeverEnables) {
+  ExpectStartupFails([](World& w) { w.estop.SetSilent(true); }, FaultCode::kEstopHeartbeatLost, "estop");
 }
 
 TEST(RigIoFault, OverBudgetLayoutIsRefused) {
@@ -315,18 +324,23 @@ TEST(RigIoFault, OverBudgetLayoutIsRefused) {
   }
 }
 
-// ---- run-time faults: named, then decelerate, hold, disable ----
+// ---- run-time faults: named and reported, the rig keeps following the commands (the supervisor above makes the
+// safe stop); then the shutdown sequence on request: decelerate, hold, disable ----
 
-// Bring the rig up, run at `v` for a moment, inject, and return after the stop completed.
-void ExpectOrderedStop(World& w, const std::function<void()>& inject, FaultCode want, const char* source,
-                       bool all_drives_disabled = true) {
+// Bring the rig up, run at 0.25 m/s for a moment, inject; the fault is named (the first symptom may trail by a frame
+// or two: the statusword before the EMCY) and RigIo still runs and follows the commands; the shutdown on request.
+void ExpectReportedThenShutdown(World& w, const std::function<void()>& inject, FaultCode want, const char* source,
+                                bool all_drives_disabled = true) {
   ASSERT_TRUE(w.StartUp()) << w.rig->Faults().Summary();
   w.RunCommanded(0.25, 0.3);
   inject();
-  ASSERT_TRUE(w.RunUntil([&] { return w.rig->Phase() != RigIoPhase::kRunning; }, 1.0)) << w.rig->Faults().Summary();
-  // The named reason (it may trail the first symptom by a frame or two: the statusword before the EMCY).
-  ASSERT_TRUE(w.RunUntil([&] { return w.rig->Faults().Has(want, source); }, 0.01)) << w.rig->Faults().Summary();
-  // The stop ramp: the commands fall at stop_decel_mps2 = 5 m/s^2: 0.25 m/s in 50 ms.
+  ASSERT_TRUE(w.RunUntil([&] { return w.rig->Faults().Has(want, source); }, 1.0)) << w.rig->Faults().Summary();
+  EXPECT_TRUE(w.rig->Faults().stop_requested);
+  w.RunCommanded(0.25, 0.05);
+  EXPECT_EQ(w.rig->Phase(), RigIoPhase::kRunning) << "RigIo reports, the supervisor judges";
+  for (RigAxis a : kRigAxes) EXPECT_EQ(w.rig->Inputs().foot[a.foot].axis[a.axis].v_cmd_mps, 0.25) << RigAxisName(a);
+  // The shutdown sequence: the commands fall at stop_decel_mps2 = 5 m/s^2: 0.25 m/s in 50 ms, hold, disable.
+  w.rig->RequestShutdown(w.t);
   ASSERT_TRUE(w.RunUntil([&] { return w.rig->Phase() == RigIoPhase::kHolding; }, 0.2)) << RigIoPhaseName(w.rig->Phase());
   ASSERT_TRUE(w.Stopped()) << RigIoPhaseName(w.rig->Phase());
   if (all_drives_disabled) {
@@ -341,12 +355,12 @@ void ExpectOrderedStop(World& w, const std::function<void()>& inject, FaultCode 
 
 TEST(RigIoFault, HeartbeatLost) {
   World w;
-  ExpectOrderedStop(w, [&] { w.d(3).SetHeartbeatEnabled(false); }, FaultCode::kHeartbeatLost, "left_z");
+  ExpectReportedThenShutdown(w, [&] { w.d(3).SetHeartbeatEnabled(false); }, FaultCode::kHeartbeatLost, "left_z");
 }
 
 TEST(RigIoFault, EmcyDuringRun) {
   World w;
-  ExpectOrderedStop(w, [&] { w.d(0).InjectFault(0x8611, 0x21); }, FaultCode::kEmcy, "right_x");
+  ExpectReportedThenShutdown(w, [&] { w.d(0).InjectFault(0x8611, 0x21); }, FaultCode::kEmcy, "right_x");
   const FaultEntry* e = w.rig->Faults().Find(FaultCode::kEmcy);
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(RigIoFaults::Describe(*e),
@@ -358,18 +372,18 @@ TEST(RigIoFault, EmcyDuringRun) {
 
 TEST(RigIoFault, AtiStatusErrorBits) {
   World w;
-  ExpectOrderedStop(w, [&] { w.ati_l.SetStatus(0x8000 | (1u << 5)); }, FaultCode::kAtiSupplyLow, "left_ft");
+  ExpectReportedThenShutdown(w, [&] { w.ati_l.SetStatus(0x8000 | (1u << 5)); }, FaultCode::kAtiSupplyLow, "left_ft");
   EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kAtiAnyError, "left_ft"));
 }
 
 TEST(RigIoFault, AtiFramesOutOfOrder) {
   World w;
-  ExpectOrderedStop(w, [&] { w.ati_r.SwapHalves(1); }, FaultCode::kAtiOutOfOrder, "right_ft");
+  ExpectReportedThenShutdown(w, [&] { w.ati_r.SwapHalves(1); }, FaultCode::kAtiOutOfOrder, "right_ft");
 }
 
 TEST(RigIoFault, AtiFramesLate) {
   World w;
-  ExpectOrderedStop(w,
+  ExpectReportedThenShutdown(w,
                     [&] {
                       FrameFault late;
                       late.kind = FrameFault::Kind::kDelay;
@@ -382,30 +396,40 @@ TEST(RigIoFault, AtiFramesLate) {
                     FaultCode::kAtiLateReply, "right_ft");
 }
 
-TEST(RigIoFault, AtiRepliesStop) {
+// Sensor age, the E-stop while running and the limit switches are readings for the supervisor: RigIo records no
+// fault for them and keeps running. (Their rules trip in can_backend_test: CanBackendFault.AtiSilent -> sensor_stale,
+// EstopPressed, EstopHeartbeatLost, LimitSwitch, ForceOutOfRange.)
+TEST(RigIo, WhatTheSupervisorJudgesIsReportedAsReadingsNotFaults) {
   World w;
-  ExpectOrderedStop(w, [&] { w.ati_r.SetSilent(true); }, FaultCode::kAtiTimeout, "right_ft");
-}
-
-TEST(RigIoFault, EstopPressedDuringRun) {
-  World w;
-  ExpectOrderedStop(w, [&] { w.estop.SetPressed(true); }, FaultCode::kEstopPressed, "estop");
-}
-
-TEST(RigIoFault, EstopHeartbeatLost) {
-  World w;
-  ExpectOrderedStop(w, [&] { w.estop.SetSilent(true); }, FaultCode::kEstopHeartbeatLost, "estop");
-}
-
-TEST(RigIoFault, LimitSwitch) {
-  World w;
-  ExpectOrderedStop(w, [&] { w.d(1).SetDigitalInputs(cia402::kDiNegativeLimit); }, FaultCode::kLimitSwitch,
-                    "right_z");
+  ASSERT_TRUE(w.StartUp()) << w.rig->Faults().Summary();
+  w.RunCommanded(0.1, 0.1);
+  const RigIoInputs& in = w.rig->Inputs();
+  const uint64_t seq = in.foot[Foot::kRight].force.seq;
+  w.ati_r.SetSilent(true);
+  w.estop.SetPressed(true);
+  w.d(1).SetDigitalInputs(cia402::kDiNegativeLimit);
+  ati::Wrench heavy;
+  heavy.fz_N = -3000;  // beyond the shipped profile's sensor_max_force_N (2000 N), within the gauges' span
+  w.ati_l.SetWrench(heavy);
+  w.RunCommanded(0.1, 0.05);
+  EXPECT_EQ(in.foot[Foot::kRight].force.seq, seq);                     // no new reading ...
+  EXPECT_GT(w.t - in.foot[Foot::kRight].force.t_s, 0.04);              // ... and its age shows
+  EXPECT_TRUE(in.estop_pressed);
+  EXPECT_TRUE(in.foot[Foot::kRight].axis[Axis::kZ].drive.limit_negative);
+  EXPECT_NEAR(in.foot[Foot::kLeft].force.wrench.fz_N, -3000, 1.0);     // out of range, reported as read
+  w.estop.SetPressed(false);
+  w.estop.SetSilent(true);
+  const double estop_last_s = in.estop_last_s;
+  w.RunCommanded(0.1, 0.5);
+  EXPECT_EQ(in.estop_last_s, estop_last_s);                            // the E-stop's heartbeat stopped: its age shows
+  EXPECT_EQ(w.rig->Phase(), RigIoPhase::kRunning);
+  EXPECT_EQ(w.rig->Faults().StopCount(), 0) << w.rig->Faults().Summary();
+  EXPECT_FALSE(w.rig->Faults().stop_requested);
 }
 
 TEST(RigIoFault, BusOffRecoveredStillStops) {
   World w;
-  ExpectOrderedStop(w, [&] { w.right.InjectBusOff(/*restart_fails=*/false); }, FaultCode::kBusOff,
+  ExpectReportedThenShutdown(w, [&] { w.right.InjectBusOff(/*restart_fails=*/false); }, FaultCode::kBusOff,
                     "bus right (can0)");
   EXPECT_EQ(w.right.Stats().restarts, 1u);
   EXPECT_FALSE(w.rig->Faults().Has(FaultCode::kBusRestartFailed));
@@ -413,7 +437,7 @@ TEST(RigIoFault, BusOffRecoveredStillStops) {
 
 TEST(RigIoFault, BusOffForGoodLeavesItsDrivesToQuickStopThemselves) {
   World w;
-  ExpectOrderedStop(w, [&] { w.left.InjectBusOff(/*restart_fails=*/true); }, FaultCode::kBusOff, "bus left (can1)",
+  ExpectReportedThenShutdown(w, [&] { w.left.InjectBusOff(/*restart_fails=*/true); }, FaultCode::kBusOff, "bus left (can1)",
                     /*all_drives_disabled=*/false);
   EXPECT_TRUE(w.rig->Faults().Has(FaultCode::kBusRestartFailed, "bus left (can1)"));
   // The right bus was stopped in order by the host...
@@ -427,9 +451,17 @@ TEST(RigIoFault, BusOffForGoodLeavesItsDrivesToQuickStopThemselves) {
   }
 }
 
-TEST(RigIoFault, HostStopRequest) {
+TEST(RigIo, ShutdownOnRequestDeceleratesHoldsAndDisables) {
   World w;
-  ExpectOrderedStop(w, [&] { w.rig->RequestStop(w.t); }, FaultCode::kStopRequested, "host");
+  ASSERT_TRUE(w.StartUp()) << w.rig->Faults().Summary();
+  w.RunCommanded(0.25, 0.3);
+  w.rig->RequestShutdown(w.t);
+  const double t0 = w.t;
+  ASSERT_TRUE(w.RunUntil([&] { return w.rig->Phase() == RigIoPhase::kHolding; }, 0.2)) << RigIoPhaseName(w.rig->Phase());
+  EXPECT_NEAR(w.t - t0, 0.25 / 5.0, 0.003);  // 0.25 m/s at stop_decel_mps2 = 5 m/s^2
+  ASSERT_TRUE(w.Stopped());
+  for (auto* x : w.sim.Drives()) EXPECT_EQ(x->State(), DriveState::kSwitchOnDisabled) << DriveStateName(x->State());
+  EXPECT_EQ(w.rig->Faults().StopCount(), 0) << w.rig->Faults().Summary();
 }
 
 }  // namespace
