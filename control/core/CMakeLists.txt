@@ -18,10 +18,8 @@ forcebot_test(speed_estimator_test SOURCES speed_estimator_test.cpp LIBS forcebo
 forcebot_test(supervisor_test SOURCES supervisor_test.cpp LIBS forcebot_control_core)
 forcebot_test(supervisor_threshold_test SOURCES supervisor_threshold_test.cpp LIBS forcebot_control_core)
 forcebot_test(controller_test SOURCES controller_test.cpp LIBS forcebot_control_core)
-# Its own binary: it replaces the global operator new to count allocations.
-forcebot_test(controller_alloc_test SOURCES controller_alloc_test.cpp LIBS forcebot_control_core)
-# It replaces the global operator new / delete (counting allocations, malloc / free inside): GCC's
-# -Wmismatched-new-delete sees free() after a new-expression, which is what the replacement pairs.
-target_compile_options(controller_alloc_test PRIVATE -Wno-mismatched-new-delete)
+# Its own binary: it counts allocations (control/common/alloc_counter.hpp replaces the global operator new).
+forcebot_test(controller_alloc_test SOURCES controller_alloc_test.cpp
+  LIBS forcebot_control_core forcebot_alloc_counter)
 
 forcebot_bench(bench_control_step SOURCES bench_control_step.cpp LIBS forcebot_control_core)

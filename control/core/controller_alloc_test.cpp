@@ -1,53 +1,26 @@
-// Proves the combined control step allocates nothing: this binary replaces the global operator new / delete
-// with counting versions and runs 10000 steps of a scripted walk (phases, heel strikes, terrain steps, speed,
-// a safe stop, reset and re-activation) with the counter armed only around Step().
+// Proves the combined control step allocates nothing: this binary links the allocation counter
+// (control/common/alloc_counter.hpp) and runs 10000 steps of a scripted walk (phases, heel strikes, terrain steps,
+// speed, a safe stop, reset and re-activation) with the counter armed only around Step().
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "control/common/alloc_counter.hpp"
 #include "control/core/controller.hpp"
 #include "control/core/test_gantries.hpp"
-
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_news{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_armed.load(std::memory_order_relaxed)) g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  if (g_armed.load(std::memory_order_relaxed)) g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (g_armed.load(std::memory_order_relaxed)) g_news.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  if (g_armed.load(std::memory_order_relaxed)) g_news.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace forcebot::control {
 namespace {
 
+using forcebot::test::AllocationCount;
+using forcebot::test::ArmAllocationCounter;
+using forcebot::test::DisarmAllocationCounter;
+
 TEST(ControllerAlloc, TheCounterSeesAnAllocation) {
-  g_news = 0;
-  g_armed = true;
+  const long before = AllocationCount();
+  ArmAllocationCounter();
   int* volatile p = new int(3);
-  g_armed = false;
+  DisarmAllocationCounter();
   delete p;
-  EXPECT_EQ(g_news.load(), 1);
+  EXPECT_EQ(AllocationCount() - before, 1);
 }
 
 TEST(ControllerAlloc, TenThousandStepsAllocateNothing) {
@@ -68,7 +41,7 @@ TEST(ControllerAlloc, TenThousandStepsAllocateNothing) {
   long steps = 0, strikes = 0, stops = 0;
   int foot = kRight;
   double next_step_t = 0.2;
-  g_news = 0;
+  const long before = AllocationCount();
   while (steps < 10000) {
     if (r.t >= next_step_t && u.leg[0] == test::VirtualUser::Leg::kLoaded &&
         u.leg[1] == test::VirtualUser::Leg::kLoaded) {
@@ -80,9 +53,9 @@ TEST(ControllerAlloc, TenThousandStepsAllocateNothing) {
     if (steps == 8000) r.in.reset_request = true;  // ... reset and walk on
     if (steps == 8002) r.in.activate_request = true;
     u.Apply(r);
-    g_armed = true;
+    ArmAllocationCounter();
     r.Tick();  // Tick = fill the input + Step + move the platforms (no allocation in the harness either)
-    g_armed = false;
+    DisarmAllocationCounter();
     ++steps;
     for (const FootOutput& f : r.out.foot) {
       if (f.heel_strike) {
@@ -92,7 +65,7 @@ TEST(ControllerAlloc, TenThousandStepsAllocateNothing) {
     }
     if (r.out.mode == SupervisorMode::kHeld) ++stops;
   }
-  EXPECT_EQ(g_news.load(), 0);
+  EXPECT_EQ(AllocationCount() - before, 0);
   EXPECT_GE(strikes, 6);  // the loop really walked
   EXPECT_GT(stops, 0);    // and really went through a safe stop
   EXPECT_EQ(r.out.mode, SupervisorMode::kActive);

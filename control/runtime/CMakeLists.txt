@@ -2,9 +2,7 @@
 add_library(forcebot_runtime loop.cpp rig_controller.cpp rig_log.cpp stop_signal.cpp)
 forcebot_target(forcebot_runtime)
 target_link_libraries(forcebot_runtime PUBLIC forcebot_control_core forcebot_common Threads::Threads)
-forcebot_test(runtime_test SOURCES runtime_test.cpp LIBS forcebot_runtime)
-# The test replaces global operator new/delete with malloc/free to count allocations; GCC 12 then
-# flags its own free() inside operator delete as "mismatched" although the pair is consistent.
-target_compile_options(runtime_test PRIVATE -Wno-mismatched-new-delete)
+# It counts allocations (control/common/alloc_counter.hpp replaces the global operator new).
+forcebot_test(runtime_test SOURCES runtime_test.cpp LIBS forcebot_runtime forcebot_alloc_counter)
 # The crash-safe rig log: streaming, SIGKILL (a forked child), torn lines, the run budget.
 forcebot_test(rig_log_test SOURCES rig_log_test.cpp LIBS forcebot_runtime)

@@ -2,35 +2,17 @@
 // round trip and its bad-input errors; the readings/commands glue; no allocation in a cycle.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <new>
 #include <thread>
 
+#include "control/common/alloc_counter.hpp"
 #include "control/common/input_error.hpp"
 #include "control/runtime/loop.hpp"
 #include "control/runtime/rig_controller.hpp"
 #include "control/runtime/rig_log.hpp"
 
-// Counts every allocation in this test binary (the no-allocation test reads it).
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace forcebot::runtime {
 namespace {
@@ -200,9 +182,9 @@ TEST(RigLog, BadInputNamesWhatAndWhere) {
 
 TEST(RigLog, AppendDropsPastCapacityWithoutAllocating) {
   RigLog log(10);
-  const long before = g_allocations.load();
+  const forcebot::test::AllocationScope counted;
   for (int i = 0; i < 15; ++i) log.Append(RigLogRow{});
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(counted.Count(), 0);
   EXPECT_EQ(log.rows().size(), 10u);
   EXPECT_EQ(log.dropped(), 5u);
 }
@@ -269,12 +251,12 @@ TEST(RigController, ACycleAllocatesNothingAndActivates) {
   RigReadings r{};
   RigCommands c{};
   rc.RequestActivate();
-  const long before = g_allocations.load();
+  const forcebot::test::AllocationScope counted;
   for (int k = 0; k < 5000; ++k) {
     b.Read(k * 0.001, r);
     rc.Cycle(k * 0.001, r, c);
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(counted.Count(), 0);
   EXPECT_EQ(rc.output().mode, control::SupervisorMode::kActive) << control::FaultName(rc.output().fault);
   const RigLogRow row = MakeLogRow(r, rc.output());
   EXPECT_DOUBLE_EQ(row.r.fz_N, -450.0);

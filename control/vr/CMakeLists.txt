@@ -10,9 +10,9 @@ set_source_files_properties(server.cpp server_test.cpp PROPERTIES COMPILE_OPTION
 
 find_package(urdfdom REQUIRED)
 forcebot_test(vr_protocol_test SOURCES protocol_test.cpp urdf_test.cpp LIBS forcebot_vr urdfdom::urdfdom_model)
-# Its own binary: it replaces the global operator new to count allocations.
-forcebot_test(vr_link_test SOURCES link_test.cpp LIBS forcebot_vr nlohmann_json::nlohmann_json)
-target_compile_options(vr_link_test PRIVATE -Wno-mismatched-new-delete)
+# Its own binary: it counts allocations (control/common/alloc_counter.hpp replaces the global operator new).
+forcebot_test(vr_link_test SOURCES link_test.cpp
+  LIBS forcebot_vr nlohmann_json::nlohmann_json forcebot_alloc_counter)
 forcebot_test(vr_server_test SOURCES server_test.cpp LIBS forcebot_vr nlohmann_json::nlohmann_json)
 # The flood client for the flood figure (tools/vr-client/test/flood.sh); not a test.
 add_executable(vr_flood vr_flood.cpp)

@@ -4,35 +4,16 @@
 // vr_stop in the state message); a step height goes to the foot in swing.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "control/common/alloc_counter.hpp"
 #include "control/core/supervisor.hpp"
 #include "control/profile/profile_io.hpp"
 #include "control/vr/link.hpp"
 #include "control/vr/protocol.hpp"
-
-static std::atomic<bool> g_armed{false};
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace forcebot::vr {
 namespace {
@@ -125,8 +106,8 @@ struct Rig {
 TEST(VrLink, ACycleWithTheLinkAllocatesNothing) {
   Rig rig;
   rig.Run(0.05, 0.1);
-  g_allocations = 0;
-  g_armed = true;
+  const long before = forcebot::test::AllocationCount();
+  forcebot::test::ArmAllocationCounter();
   for (int k = 0; k < 3000; ++k) {
     if (k % 100 == 0) rig.link.Heartbeat();
     if (k % 7 == 0) rig.link.PushInput({InputKind::kStepHeight, static_cast<std::uint8_t>(k & 1), false, 0.05, 0});
@@ -137,8 +118,8 @@ TEST(VrLink, ACycleWithTheLinkAllocatesNothing) {
   }
   rig.link.RequestStop();
   rig.controller.Cycle(rig.t_s, Standing(rig.t_s), rig.commands);
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  forcebot::test::DisarmAllocationCounter();
+  EXPECT_EQ(forcebot::test::AllocationCount() - before, 0);
   EXPECT_EQ(rig.controller.output().stop_cause, control::StopCause::kVr);  // and the cycles did run
   EXPECT_GT(rig.link.inputs().size(), 600u);  // every input taken is logged (in preallocated room)
 }

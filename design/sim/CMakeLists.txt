@@ -13,10 +13,9 @@ target_link_libraries(forcebot_can_rehearsal PUBLIC forcebot_sim forcebot_can nl
 forcebot_test(sim_test
   SOURCES drive_test.cpp force_sensor_test.cpp user_motion_test.cpp sim_rig_test.cpp test_fixtures.cpp
   LIBS forcebot_sim)
-forcebot_test(sim_rig_alloc_test SOURCES sim_rig_alloc_test.cpp test_fixtures.cpp LIBS forcebot_sim)
-# It replaces the global operator new / delete (counting allocations, malloc / free inside): GCC's
-# -Wmismatched-new-delete sees free() after a new-expression, which is what the replacement pairs.
-target_compile_options(sim_rig_alloc_test PRIVATE -Wno-mismatched-new-delete)
+# Its own binary: it counts allocations (control/common/alloc_counter.hpp replaces the global operator new).
+forcebot_test(sim_rig_alloc_test SOURCES sim_rig_alloc_test.cpp test_fixtures.cpp
+  LIBS forcebot_sim forcebot_alloc_counter)
 # The shipped trial through the ingest (design/mocap), once that library exists.
 if(TARGET forcebot_mocap)
   forcebot_test(sim_trial_test SOURCES sim_trial_test.cpp test_fixtures.cpp LIBS forcebot_sim forcebot_mocap)

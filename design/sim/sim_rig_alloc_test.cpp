@@ -1,34 +1,13 @@
-// Proves that the simulated rig's Read and Write allocate nothing: global operator new / delete are
-// counted in this binary, and 3000 closed-loop cycles (a virtual user walking, both feet, noise on) run
+// Proves that the simulated rig's Read and Write allocate nothing: this binary links the allocation counter
+// (control/common/alloc_counter.hpp), and 3000 closed-loop cycles (a virtual user walking, both feet, noise on) run
 // between the counts.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <string>
 
+#include "control/common/alloc_counter.hpp"
 #include "design/sim/sim_rig.hpp"
 #include "design/sim/test_fixtures.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace forcebot::sim {
 namespace {
@@ -42,7 +21,7 @@ TEST(SimRigAlloc, ReadAndWriteAllocateNothing) {
   runtime::RigReadings r;
   runtime::RigCommands c;
   for (auto& a : c.axis) a = {0.0, true};
-  const long before = g_allocations.load();
+  const forcebot::test::AllocationScope counted;  // armed to the end of the test
   for (int k = 0; k < 3000; ++k) {
     const double t = k * 0.001;
     rig.Read(t, r);
@@ -54,7 +33,7 @@ TEST(SimRigAlloc, ReadAndWriteAllocateNothing) {
     c.t_s = t;
     rig.Write(t, c);
   }
-  const long during = g_allocations.load() - before;
+  const long during = counted.Count();
   EXPECT_EQ(during, 0);
   EXPECT_GT(rig.truth().substeps, 29000u);  // it did run the plant
 }
