@@ -16,6 +16,7 @@
 #include "design/mocap/manifest.hpp"
 #include "design/replay/paper_controller.hpp"
 #include "design/replay/replay_job.hpp"
+#include "design/replay/tracking_delay.hpp"
 
 namespace forcebot::replay {
 
@@ -75,30 +76,20 @@ double TrackingDelayMs(const std::vector<runtime::RigLogRow>& rows, int foot, do
                        double transition_window_s, bool all_swings) {
   const auto swings = Swings(rows, foot);
   const std::size_t edge = static_cast<std::size_t>(std::lround(transition_window_s / period_s));
-  const std::size_t max_lag = static_cast<std::size_t>(std::lround(0.1 / period_s));
-  std::vector<double> lags_ms;
-  for (std::size_t s = all_swings ? 0 : 1; s < swings.size(); ++s) {  // the first swing starts from standing
-    const std::size_t a = swings[s].first + edge;
-    if (swings[s].second < a + edge + max_lag + 1) continue;  // too short to search the lags
-    const std::size_t b = swings[s].second - edge - max_lag;  // v(t + L) stays inside the swing's window
-    double best = std::numeric_limits<double>::infinity();
-    std::size_t best_lag = 0;
-    for (std::size_t lag = 0; lag <= max_lag; ++lag) {
-      double e = 0;
-      for (std::size_t t = a; t < b; ++t) {
-        const runtime::RigLogFoot& cmd = Foot(rows[t], foot);
-        const runtime::RigLogFoot& act = Foot(rows[t + lag], foot);
-        const double ex = act.vx_mps - cmd.vx_cmd_mps, ez = act.vz_mps - cmd.vz_cmd_mps;
-        e += ex * ex + ez * ez;
-      }
-      if (e < best) {
-        best = e;
-        best_lag = lag;
-      }
-    }
-    lags_ms.push_back(1e3 * static_cast<double>(best_lag) * period_s);
+  SampleSegments segments;
+  for (std::size_t s = all_swings ? 0 : 1; s < swings.size(); ++s)  // the first swing starts from standing
+    if (swings[s].second > swings[s].first + 2 * edge)
+      segments.emplace_back(swings[s].first + edge, swings[s].second - edge);
+  std::vector<double> vx_cmd, vx, vz_cmd, vz;
+  for (const runtime::RigLogRow& row : rows) {
+    const runtime::RigLogFoot& f = Foot(row, foot);
+    vx_cmd.push_back(f.vx_cmd_mps);
+    vx.push_back(f.vx_mps);
+    vz_cmd.push_back(f.vz_cmd_mps);
+    vz.push_back(f.vz_mps);
   }
-  return Median(lags_ms);
+  const DelayEstimate d = EstimateDelay({{vx_cmd, vx}, {vz_cmd, vz}}, segments, period_s);
+  return d.segments > 0 ? d.median_ms : -1.0;
 }
 
 double MedianSwingS(const std::vector<runtime::RigLogRow>& rows, int foot, double period_s, bool all_swings) {

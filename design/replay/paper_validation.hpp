@@ -20,9 +20,9 @@
 // The figures measured here (per run, from the log and the simulation's truth; ReplayMetrics for the first three):
 //   swing_force_p95_N / swing_force_peak_N   steady swings, both feet, per axis
 //   swing_tracking_error_p95_mps              |v_cmd - v| in swing outside the transition windows
-//   tracking_delay_ms                        per steady swing of the right foot, the lag L in [0, 100] ms that
-//                                            minimises sum_t |v(t + L) - v_cmd(t)|^2 (both axes, outside the
-//                                            transition windows); the median over the swings
+//   tracking_delay_ms                        per steady swing of the right foot, outside the transition windows,
+//                                            the cross-correlation lag of v behind v_cmd, both axes together
+//                                            (replay::EstimateDelay, tracking_delay.hpp); the median over the swings
 //   swing_s                                  the median steady swing of the right foot as the controller saw it
 #pragma once
 

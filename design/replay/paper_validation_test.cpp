@@ -48,7 +48,7 @@ std::vector<runtime::RigLogRow> Log(int first_swing, int swing, int swings, int 
 TEST(PaperValidation, TrackingDelayIsTheLagOfAKnownDelay) {
   for (int delay : {0, 6, 12, 20, 45}) {
     const auto rows = Log(300, 800, 4, delay);
-    EXPECT_NEAR(TrackingDelayMs(rows, 0, kPeriod, 0.05), delay, 1e-9) << delay;
+    EXPECT_NEAR(TrackingDelayMs(rows, 0, kPeriod, 0.05), delay, 0.3) << delay;  // the peak refined by a parabola
   }
   // The left foot never swings: no figure.
   EXPECT_LT(TrackingDelayMs(Log(300, 800, 4, 12), 1, kPeriod, 0.05), 0);

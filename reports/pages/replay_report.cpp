@@ -11,12 +11,14 @@
 #include "control/common/input_error.hpp"
 #include "control/core/supervisor.hpp"
 #include "design/replay/paper_validation.hpp"
+#include "design/replay/tracking_delay.hpp"
 #include "design/sim/virtual_user.hpp"
 
 namespace forcebot::report_jobs {
 
 namespace rp = forcebot::reports;
 namespace rj = forcebot::replay;
+using rj::DelayEstimate;
 
 namespace {
 
@@ -110,10 +112,10 @@ TrackingDelay EstimateTrackingDelay(const rj::ReplayResult& r, int foot, double 
   std::vector<bool> swing(f.stance.size());
   for (std::size_t i = 0; i < swing.size(); ++i) swing[i] = !f.stance[i];
   const double window_s = r.options.transition_window_s > 0 ? r.options.transition_window_s : 0.05;
-  const auto segments = SegmentsAwayFromChanges(swing, Samples(r, window_s));
+  const auto segments = rj::SegmentsAwayFromChanges(swing, Samples(r, window_s));
   const double dt = PeriodOf(r);
-  return {EstimateDelay(f.vx_cmd_mps, f.vx_mps, segments, dt, max_lag_s),
-          EstimateDelay(f.vz_cmd_mps, f.vz_mps, segments, dt, max_lag_s)};
+  return {rj::EstimateDelay(f.vx_cmd_mps, f.vx_mps, segments, dt, max_lag_s),
+          rj::EstimateDelay(f.vz_cmd_mps, f.vz_mps, segments, dt, max_lag_s)};
 }
 
 std::vector<MetricRow> ReplayMetricRows(const rj::ReplayResult& r) {

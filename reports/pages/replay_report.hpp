@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "design/replay/replay_job.hpp"
+#include "design/replay/tracking_delay.hpp"
 #include "reports/draw/plot.hpp"
 #include "reports/pages/report_common.hpp"
 
@@ -39,9 +40,9 @@ struct FootLog {
 FootLog FootOf(const replay::ReplayResult& result, int foot);
 
 // The delay of the measured velocity behind the command, per axis, over the foot's swings (controller
-// phase) outside +-transition_window_s of every phase change: EstimateDelay (report_common.hpp).
+// phase) outside +-transition_window_s of every phase change: replay::EstimateDelay (tracking_delay.hpp).
 struct TrackingDelay {
-  DelayEstimate x, z;
+  replay::DelayEstimate x, z;
 };
 TrackingDelay EstimateTrackingDelay(const replay::ReplayResult& result, int foot, double max_lag_s = 0.15);
 

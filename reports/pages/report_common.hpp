@@ -85,28 +85,6 @@ void AddRenderStrip(RunReport& report, const PlatformTrack& right, const Platfor
                     const reports::GantryGeometry& rig, const std::string& file, const std::string& what,
                     const ReportOptions& options);
 
-// How far the measured velocity lags the commanded one. For each segment [begin, end) of samples and each
-// lag L = 0 .. max_lag, the normalised cross-correlation
-//   rho(L) = sum_k (c_k - c̄)(m_{k+L} - m̄) / sqrt(sum (c_k - c̄)^2 sum (m_{k+L} - m̄)^2),  k, k+L in the segment,
-// is maximised over L (parabolic refinement between the neighbouring lags); the pooled estimate maximises
-// the sum of the segments' covariances over the pooled variances. Segments shorter than 4 max_lag, or whose
-// command barely moves (std < min_std), are skipped.
-struct DelayEstimate {
-  double pooled_ms = 0;               // NaN when no segment qualified
-  double pooled_correlation = 0;
-  std::vector<double> segment_ms;     // one per qualifying segment
-  double min_ms = 0, median_ms = 0, max_ms = 0;  // over segment_ms (NaN when empty)
-  std::size_t segments = 0;
-};
-DelayEstimate EstimateDelay(const std::vector<double>& command, const std::vector<double>& measured,
-                            const std::vector<std::pair<std::size_t, std::size_t>>& segments, double dt_s,
-                            double max_lag_s = 0.15, double min_std = 0.02);
-
-// Maximal runs of samples where flag is true and no transition of phase lies within window samples:
-// the "swing, outside transitions" segments of the tracking figures (flag = swing).
-std::vector<std::pair<std::size_t, std::size_t>> SegmentsAwayFromChanges(const std::vector<bool>& flag,
-                                                                         std::size_t window);
-
 // Limit-line labels sit right of the axes at their line's height, so lines close together would write
 // over each other: keeps the labels in the order given (the first has priority) and clears each label that
 // would come within min_gap_em text heights of one already kept, in that panel's final layout.

@@ -1,5 +1,4 @@
-// The shared report pieces on synthetic inputs with known answers: gait moments from stance flags, the
-// cross-correlation delay (a known delay recovered), swing segments away from transitions, limit-label
+// The shared report pieces on synthetic inputs with known answers: gait moments from stance flags, limit-label
 // thinning on a real layout, model short names, strides, strip scenes.
 #include <gtest/gtest.h>
 
@@ -55,69 +54,6 @@ TEST(GaitMoments, NoCycle) {
   EXPECT_FALSE(FindGaitMoments(Flags("0011111")).found);    // one change only
   EXPECT_FALSE(FindGaitMoments(Flags("1111111")).found);    // standing
   EXPECT_FALSE(FindGaitMoments({}).found);
-}
-
-// A smooth random-looking command (sum of incommensurate sines) and the same signal k samples later.
-std::vector<double> Signal(std::size_t n, double dt) {
-  std::vector<double> v(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = static_cast<double>(i) * dt;
-    v[i] = 0.6 * std::sin(2 * M_PI * 1.3 * t) + 0.3 * std::sin(2 * M_PI * 3.7 * t + 0.4) + 0.1 * std::sin(2 * M_PI * 7.1 * t);
-  }
-  return v;
-}
-
-TEST(EstimateDelay, RecoversAKnownDelayPerSegmentAndPooled) {
-  const double dt = 1e-3;
-  const std::size_t n = 4000, delay = 12;
-  const auto c = Signal(n, dt);
-  std::vector<double> m(n, 0.0);
-  for (std::size_t i = delay; i < n; ++i) m[i] = c[i - delay];
-  const DelayEstimate d = EstimateDelay(c, m, {{100, 1300}, {1500, 2500}, {2700, 3900}}, dt, 0.1);
-  ASSERT_EQ(d.segments, 3u);
-  EXPECT_NEAR(d.pooled_ms, 12.0, 0.3);
-  EXPECT_GT(d.pooled_correlation, 0.99);
-  for (double s : d.segment_ms) EXPECT_NEAR(s, 12.0, 0.3);
-  EXPECT_NEAR(d.min_ms, 12.0, 0.3);
-  EXPECT_NEAR(d.max_ms, 12.0, 0.3);
-}
-
-TEST(EstimateDelay, FractionalDelayByParabola) {
-  // A first-order lag with time constant tau delays a slow signal by about tau: 5 ms here.
-  const double dt = 1e-3, tau = 0.005;
-  const std::size_t n = 3000;
-  const auto c = Signal(n, dt);
-  std::vector<double> m(n, 0.0);
-  const double a = std::exp(-dt / tau);
-  for (std::size_t i = 1; i < n; ++i) m[i] = a * m[i - 1] + (1 - a) * c[i - 1];
-  const DelayEstimate d = EstimateDelay(c, m, {{200, 2900}}, dt, 0.1);
-  ASSERT_EQ(d.segments, 1u);
-  EXPECT_GT(d.pooled_ms, 4.5);
-  EXPECT_LT(d.pooled_ms, 6.5);
-}
-
-TEST(EstimateDelay, SkipsShortAndFlatSegments) {
-  const double dt = 1e-3;
-  const auto c = Signal(2000, dt);
-  const std::vector<double> flat(2000, 0.3);
-  // 100 samples < 4 x 100-sample lag range: skipped; a flat command: skipped.
-  EXPECT_EQ(EstimateDelay(c, c, {{0, 100}}, dt, 0.1).segments, 0u);
-  const DelayEstimate d = EstimateDelay(flat, flat, {{0, 2000}}, dt, 0.1);
-  EXPECT_EQ(d.segments, 0u);
-  EXPECT_TRUE(std::isnan(d.pooled_ms));
-  EXPECT_THROW(EstimateDelay(c, flat, {{0, 10}}, 0.0), InputError);
-}
-
-TEST(Segments, AwayFromChanges) {
-  // Changes at 3 (0->1) and 9 (1->0); window 1 removes 2..4 and 8..10.
-  const auto s = SegmentsAwayFromChanges(Flags("000111111000000"), 1);
-  ASSERT_EQ(s.size(), 1u);
-  EXPECT_EQ(s[0].first, 5u);
-  EXPECT_EQ(s[0].second, 8u);
-  EXPECT_TRUE(SegmentsAwayFromChanges(Flags("0000"), 2).empty());
-  const auto all = SegmentsAwayFromChanges(Flags("1111"), 2);
-  ASSERT_EQ(all.size(), 1u);
-  EXPECT_EQ(all[0].second, 4u);
 }
 
 TEST(ThinLimitLabels, ClearsTheLaterOfTwoCloseLabelsOnly) {
