@@ -228,11 +228,17 @@ json PlantFitJson(const PlantFit& f) {
                      "fractional delay; covariance by ceres::Covariance scaled by the residual variance"}};
 }
 
-json AdmittanceAxisJson(const AxisAdmittanceFit& f) {
+namespace {
+
+json CornersJson(const AxisAdmittanceFit& f) {
   json corners = json::array();
   const char* names[4] = {"k_min,c_min", "k_min,c_max", "k_max,c_min", "k_max,c_max"};
   for (std::size_t i = 0; i < f.corner_swing_force_rms_N.size() && i < 4; ++i)
     corners.push_back({{"user", names[i]}, {"swing_force_rms_N", Jn(f.corner_swing_force_rms_N[i])}});
+  return corners;
+}
+
+json GridJson(const AxisAdmittanceFit& f) {
   json grid = {{"mass_kg", f.grid.mass_kg},
                {"damping_Ns_per_m", f.grid.damping_Ns_per_m},
                {"layout", "row-major over (damping, mass): index = i_damping * len(mass_kg) + i_mass"}};
@@ -247,8 +253,46 @@ json AdmittanceAxisJson(const AxisAdmittanceFit& f) {
   grid["stability_margin"] = mar;
   grid["min_damping_ratio"] = zet;
   grid["feasible"] = fea;
-  const TransitionOffer& t = f.transition;
-  const NominalUserFit& n = f.nominal_user;
+  return grid;
+}
+
+json UserBoxJson(const AxisAdmittanceFit& f) {
+  return {{"leg_stiffness_min_N_per_m", f.box.k_min_N_per_m},
+          {"leg_stiffness_max_N_per_m", f.box.k_max_N_per_m},
+          {"leg_damping_min_Ns_per_m", f.box.c_min_Ns_per_m},
+          {"leg_damping_max_Ns_per_m", f.box.c_max_Ns_per_m},
+          {"leg_stiffness_N_per_m", f.box.k_nominal_N_per_m},
+          {"leg_damping_Ns_per_m", f.box.c_nominal_Ns_per_m}};
+}
+
+json TransitionJson(const TransitionOffer& t) {
+  return {{"offered", t.offered},
+          {"gains", GainsJson(t.gains)},
+          {"window_s", t.window_s},
+          {"peak_without_N", Jn(t.peak_without_N)},
+          {"peak_with_N", Jn(t.peak_with_N)},
+          {"reduction", Jn(t.reduction)},
+          {"rms_without_N", Jn(t.rms_without_N)},
+          {"rms_with_N", Jn(t.rms_with_N)},
+          {"candidates", t.candidates},
+          {"message", t.message}};
+}
+
+json NominalUserJson(const NominalUserFit& n) {
+  return {{"feasible", n.feasible},
+          {"gains", GainsJson(n.fitted)},
+          {"swing_force_rms_N", Jn(n.swing_force_rms_N)},
+          {"stability_margin", Jn(n.stability_margin)},
+          {"min_damping_ratio", Jn(n.min_damping_ratio)},
+          {"paper_swing_force_rms_N", Jn(n.paper_swing_force_rms_N)},
+          {"paper_stability_margin", Jn(n.paper_stability_margin)},
+          {"paper_min_damping_ratio", Jn(n.paper_min_damping_ratio)},
+          {"method", "grid only, stability for the nominal user alone"}};
+}
+
+}  // namespace
+
+json AdmittanceAxisJson(const AxisAdmittanceFit& f) {
   return {{"mass_kg", f.fitted.mass_kg},
           {"damping_Ns_per_m", f.fitted.damping_Ns_per_m},
           {"transition_mass_kg", f.fitted.transition_mass_kg},
@@ -264,7 +308,7 @@ json AdmittanceAxisJson(const AxisAdmittanceFit& f) {
           {"phase_margin_deg", Jn(f.stability.phase_margin_deg)},
           {"stability", StabilityJson(f.stability)},
           {"verification_box_grid_5x5", StabilityJson(f.verification)},
-          {"corner_swing_force_rms_N", corners},
+          {"corner_swing_force_rms_N", CornersJson(f)},
           {"paper_mass_kg", f.paper.mass_kg},
           {"paper_damping_Ns_per_m", f.paper.damping_Ns_per_m},
           {"paper_swing_force_rms_N", Jn(f.paper_effort.swing_force_rms_N)},
@@ -287,34 +331,12 @@ json AdmittanceAxisJson(const AxisAdmittanceFit& f) {
           {"refine_iterations", f.refine_iterations},
           {"evaluations", f.evaluations},
           {"model", ModelJson(f.model)},
-          {"user_box", {{"leg_stiffness_min_N_per_m", f.box.k_min_N_per_m},
-                        {"leg_stiffness_max_N_per_m", f.box.k_max_N_per_m},
-                        {"leg_damping_min_Ns_per_m", f.box.c_min_Ns_per_m},
-                        {"leg_damping_max_Ns_per_m", f.box.c_max_Ns_per_m},
-                        {"leg_stiffness_N_per_m", f.box.k_nominal_N_per_m},
-                        {"leg_damping_Ns_per_m", f.box.c_nominal_Ns_per_m}}},
+          {"user_box", UserBoxJson(f)},
           {"reference_source", f.reference_source},
           {"toe_off", f.toe_off_note},
-          {"transition", {{"offered", t.offered},
-                          {"gains", GainsJson(t.gains)},
-                          {"window_s", t.window_s},
-                          {"peak_without_N", Jn(t.peak_without_N)},
-                          {"peak_with_N", Jn(t.peak_with_N)},
-                          {"reduction", Jn(t.reduction)},
-                          {"rms_without_N", Jn(t.rms_without_N)},
-                          {"rms_with_N", Jn(t.rms_with_N)},
-                          {"candidates", t.candidates},
-                          {"message", t.message}}},
-          {"nominal_user", {{"feasible", n.feasible},
-                            {"gains", GainsJson(n.fitted)},
-                            {"swing_force_rms_N", Jn(n.swing_force_rms_N)},
-                            {"stability_margin", Jn(n.stability_margin)},
-                            {"min_damping_ratio", Jn(n.min_damping_ratio)},
-                            {"paper_swing_force_rms_N", Jn(n.paper_swing_force_rms_N)},
-                            {"paper_stability_margin", Jn(n.paper_stability_margin)},
-                            {"paper_min_damping_ratio", Jn(n.paper_min_damping_ratio)},
-                            {"method", "grid only, stability for the nominal user alone"}}},
-          {"grid", grid},
+          {"transition", TransitionJson(f.transition)},
+          {"nominal_user", NominalUserJson(f.nominal_user)},
+          {"grid", GridJson(f)},
           {"message", f.message}};
 }
 

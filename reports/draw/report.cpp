@@ -163,6 +163,37 @@ void WriteText(const fs::path& path, const std::string& text) {
   CloseChecked(out, path.string());
 }
 
+// A key-value block as an HTML table (the note column only when some entry has a note).
+void HtmlKeyValues(std::ostream& h, const std::string& caption, const std::vector<KeyValue>& key_values) {
+  bool notes = false;
+  for (const auto& kv : key_values) notes = notes || !kv.note.empty();
+  h << "<table class=\"kv\">\n";
+  if (!caption.empty()) h << "<caption>" << EscapeHtml(caption) << "</caption>\n";
+  h << "<tr><th>quantity</th><th>value</th>" << (notes ? "<th>source / note</th>" : "") << "</tr>\n";
+  for (const auto& kv : key_values) {
+    h << "<tr>" << HtmlCell(Cell(kv.key), "th") << HtmlCell(ValueCell(kv), "td");
+    if (notes) h << "<td class=\"note\">" << EscapeHtml(kv.note) << "</td>";
+    h << "</tr>\n";
+  }
+  h << "</table>\n";
+}
+
+void HtmlTable(std::ostream& h, const std::string& caption, const std::vector<std::string>& header,
+               const std::vector<std::vector<Cell>>& rows, const std::string& note) {
+  h << "<table>\n";
+  if (!caption.empty()) h << "<caption>" << EscapeHtml(caption) << "</caption>\n";
+  h << "<tr>";
+  for (const auto& c : header) h << "<th>" << EscapeHtml(c) << "</th>";
+  h << "</tr>\n";
+  for (const auto& row : rows) {
+    h << "<tr>";
+    for (const auto& c : row) h << HtmlCell(c, "td");
+    h << "</tr>\n";
+  }
+  h << "</table>\n";
+  if (!note.empty()) h << "<p class=\"tnote\">" << EscapeHtml(note) << "</p>\n";
+}
+
 }  // namespace
 
 std::string MarkText(Mark mark) {
@@ -311,33 +342,11 @@ std::string Report::Html() const {
         for (const auto& item : b.items) h << "<li>" << EscapeHtml(item) << "</li>\n";
         h << "</ul>\n";
         break;
-      case Block::kKeyValues: {
-        bool notes = false;
-        for (const auto& kv : b.key_values) notes = notes || !kv.note.empty();
-        h << "<table class=\"kv\">\n";
-        if (!b.text.empty()) h << "<caption>" << EscapeHtml(b.text) << "</caption>\n";
-        h << "<tr><th>quantity</th><th>value</th>" << (notes ? "<th>source / note</th>" : "") << "</tr>\n";
-        for (const auto& kv : b.key_values) {
-          h << "<tr>" << HtmlCell(Cell(kv.key), "th") << HtmlCell(ValueCell(kv), "td");
-          if (notes) h << "<td class=\"note\">" << EscapeHtml(kv.note) << "</td>";
-          h << "</tr>\n";
-        }
-        h << "</table>\n";
+      case Block::kKeyValues:
+        HtmlKeyValues(h, b.text, b.key_values);
         break;
-      }
       case Block::kTable:
-        h << "<table>\n";
-        if (!b.text.empty()) h << "<caption>" << EscapeHtml(b.text) << "</caption>\n";
-        h << "<tr>";
-        for (const auto& c : b.items) h << "<th>" << EscapeHtml(c) << "</th>";
-        h << "</tr>\n";
-        for (const auto& row : b.rows) {
-          h << "<tr>";
-          for (const auto& c : row) h << HtmlCell(c, "td");
-          h << "</tr>\n";
-        }
-        h << "</table>\n";
-        if (!b.note.empty()) h << "<p class=\"tnote\">" << EscapeHtml(b.note) << "</p>\n";
+        HtmlTable(h, b.text, b.items, b.rows, b.note);
         break;
       case Block::kPicture:
         h << "<figure><img src=\"" << EscapeHtml(b.file) << "\" alt=\"" << EscapeHtml(b.text) << "\">";

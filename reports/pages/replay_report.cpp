@@ -118,95 +118,126 @@ TrackingDelay EstimateTrackingDelay(const rj::ReplayResult& r, int foot, double 
           rj::EstimateDelay(f.vz_cmd_mps, f.vz_mps, segments, dt, max_lag_s)};
 }
 
-std::vector<MetricRow> ReplayMetricRows(const rj::ReplayResult& r) {
-  const rj::ReplayMetrics& m = r.metrics;
+namespace {
+
+// The metrics table's rows in the making: judged ones carry a target and whether the run meets it.
+struct MetricRows {
   std::vector<MetricRow> rows;
-  const auto judged = [&](const std::string& name, const std::string& value, const std::string& target,
-                          const std::string& source, bool good) { rows.push_back({name, value, target, source, true, good}); };
-  const auto info = [&](const std::string& name, const std::string& value, const std::string& source) {
+  void AddJudged(const std::string& name, const std::string& value, const std::string& target,
+                 const std::string& source, bool good) {
+    rows.push_back({name, value, target, source, true, good});
+  }
+  void AddInfo(const std::string& name, const std::string& value, const std::string& source) {
     rows.push_back({name, value, "", source, false, false});
-  };
+  }
+};
+
+void AddGaitRows(MetricRows& t, const rj::ReplayMetrics& m) {
   const double pa = m.phase_agreement;
-  judged("phase agreement (both feet, against the GRF truth)", V(pa, 4), AtLeast(kPhaseAgreementMin),
-         "our aim: the controller's stance/swing agrees with the force-plate truth 95 % of the time",
-         pa >= kPhaseAgreementMin);
-  info("heel-strike latency, median / max", V(m.heel_strike_latency_ms_median) + " / " +
-                                                 V(m.heel_strike_latency_ms_max) + " ms",
-       "true heel strike to the controller's stance");
+  t.AddJudged("phase agreement (both feet, against the GRF truth)", V(pa, 4), AtLeast(kPhaseAgreementMin),
+              "our aim: the controller's stance/swing agrees with the force-plate truth 95 % of the time",
+              pa >= kPhaseAgreementMin);
+  t.AddInfo("heel-strike latency, median / max", V(m.heel_strike_latency_ms_median) + " / " +
+                                                      V(m.heel_strike_latency_ms_max) + " ms",
+            "true heel strike to the controller's stance");
   const auto missed = static_cast<double>(m.heel_strikes_missed);
   const auto strikes = static_cast<double>(m.heel_strikes_true);
-  judged("heel strikes missed", Count(missed) + " of " + Count(strikes), "0", "", missed == 0);
+  t.AddJudged("heel strikes missed", Count(missed) + " of " + Count(strikes), "0", "", missed == 0);
+}
+
+void AddSwingRows(MetricRows& t, const rj::ReplayMetrics& m) {
   for (const char* axis : {"x", "z"}) {
     const bool x = axis[0] == 'x';
     const double p95 = x ? m.swing_force_p95_N.x : m.swing_force_p95_N.z;
     const double peak = x ? m.swing_force_peak_N.x : m.swing_force_peak_N.z;
-    judged(std::string("swing force p95 |f_") + axis + "|", WithUnit(p95, "N"), AtMost(kSwingForceP95Max_N, "N"),
-           "paper: mostly within 40 N", p95 <= kSwingForceP95Max_N);
-    judged(std::string("swing force peak |f_") + axis + "|", WithUnit(peak, "N"), AtMost(kSwingForcePeakMax_N, "N"),
-           "paper: transient peak 60 N", peak <= kSwingForcePeakMax_N);
+    t.AddJudged(std::string("swing force p95 |f_") + axis + "|", WithUnit(p95, "N"), AtMost(kSwingForceP95Max_N, "N"),
+                "paper: mostly within 40 N", p95 <= kSwingForceP95Max_N);
+    t.AddJudged(std::string("swing force peak |f_") + axis + "|", WithUnit(peak, "N"),
+                AtMost(kSwingForcePeakMax_N, "N"), "paper: transient peak 60 N", peak <= kSwingForcePeakMax_N);
   }
   const double track = m.swing_tracking_error_p95_mps;
-  judged("swing tracking error p95 (outside ±" + Fmt("%.0f", 1e3 * m.transition_window_s) + " ms of transitions)",
-         WithUnit(track, "m/s"), AtMost(kTrackingP95Max_mps, "m/s"), "paper: within 100 mm/s", track <= kTrackingP95Max_mps);
-  info("transition tracking error peak", WithUnit(m.transition_tracking_error_peak_mps, "m/s"),
-       "paper: spikes at the transitions");
+  t.AddJudged("swing tracking error p95 (outside ±" + Fmt("%.0f", 1e3 * m.transition_window_s) + " ms of transitions)",
+              WithUnit(track, "m/s"), AtMost(kTrackingP95Max_mps, "m/s"), "paper: within 100 mm/s",
+              track <= kTrackingP95Max_mps);
+  t.AddInfo("transition tracking error peak", WithUnit(m.transition_tracking_error_peak_mps, "m/s"),
+            "paper: spikes at the transitions");
+}
+
+void AddDelayRows(MetricRows& t, const rj::ReplayResult& r) {
   for (int foot = 0; foot < 2; ++foot) {
     const TrackingDelay d = EstimateTrackingDelay(r, foot);
     for (const auto& [axis, e] : {std::pair<const char*, const DelayEstimate*>{"x", &d.x}, {"z", &d.z}}) {
       const std::string name = std::string("velocity delay ") + axis + ", " + FootName(foot) + " foot (cross-correlation)";
       if (e->segments == 0) {
-        info(name, "—", "no swing long enough to measure");
+        t.AddInfo(name, "—", "no swing long enough to measure");
         continue;
       }
-      judged(name, WithUnit(e->pooled_ms, "ms", 2) + " (per swing " + V(e->min_ms, 2) + "–" + V(e->max_ms, 2) + ")",
-             AtMost(kPaperDelayMax_ms, "ms"), "paper: 6–20 ms", e->pooled_ms <= kPaperDelayMax_ms);
+      t.AddJudged(name, WithUnit(e->pooled_ms, "ms", 2) + " (per swing " + V(e->min_ms, 2) + "–" + V(e->max_ms, 2) + ")",
+                  AtMost(kPaperDelayMax_ms, "ms"), "paper: 6–20 ms", e->pooled_ms <= kPaperDelayMax_ms);
     }
   }
+}
+
+void AddSpeedAndTravelRows(MetricRows& t, const rj::ReplayResult& r) {
+  const rj::ReplayMetrics& m = r.metrics;
   const double v_true = m.walk_speed_true_mps, v_est = m.walk_speed_est_mps;
-  const std::string& mode = r.speed_mode;
   const bool speed_ok = std::abs(v_est - v_true) <= kSpeedWithin * std::abs(v_true);
-  if (mode == "dynamic")
-    judged("walking speed, steady estimate vs truth", WithUnit(v_est, "m/s") + " vs " + WithUnit(v_true, "m/s"),
-           "within 10 %", "our aim: the estimated walking speed within 10 % of the walker's", speed_ok);
+  if (r.speed_mode == "dynamic")
+    t.AddJudged("walking speed, steady estimate vs truth", WithUnit(v_est, "m/s") + " vs " + WithUnit(v_true, "m/s"),
+                "within 10 %", "our aim: the estimated walking speed within 10 % of the walker's", speed_ok);
   else
-    info("walking speed, commanded vs truth", WithUnit(v_est, "m/s") + " vs " + WithUnit(v_true, "m/s"),
-         "fixed speed: the command");
+    t.AddInfo("walking speed, commanded vs truth", WithUnit(v_est, "m/s") + " vs " + WithUnit(v_true, "m/s"),
+              "fixed speed: the command");
   const double tx = m.travel_x_m, tx_true = m.travel_true_x_m;
-  judged("travel x vs truth", WithUnit(tx, "m") + " vs " + WithUnit(tx_true, "m"), "within 10 %",
-         "our aim: the VR travel within 10 % of the distance walked",
-         std::abs(tx - tx_true) <= kTravelWithin * std::abs(tx_true));
+  t.AddJudged("travel x vs truth", WithUnit(tx, "m") + " vs " + WithUnit(tx_true, "m"), "within 10 %",
+              "our aim: the VR travel within 10 % of the distance walked",
+              std::abs(tx - tx_true) <= kTravelWithin * std::abs(tx_true));
   const double tz = m.travel_z_m;
   if (r.options.terrain.kind == "slope") {
     const double expect = std::tan(r.options.terrain.slope_deg * 3.14159265358979323846 / 180.0) * tx;
-    judged("travel z vs slope × travel x", WithUnit(tz, "m") + " vs " + WithUnit(expect, "m"), "within 10 %",
-           "our aim: the climb within 10 % of what the slope implies",
-           std::abs(tz - expect) <= kTravelWithin * std::abs(expect));
+    t.AddJudged("travel z vs slope × travel x", WithUnit(tz, "m") + " vs " + WithUnit(expect, "m"), "within 10 %",
+                "our aim: the climb within 10 % of what the slope implies",
+                std::abs(tz - expect) <= kTravelWithin * std::abs(expect));
   } else {
-    info("travel z", WithUnit(tz, "m"), "truth " + WithUnit(m.travel_true_z_m, "m"));
-  }
-  if (r.options.terrain.kind != "slope") {
+    t.AddInfo("travel z", WithUnit(tz, "m"), "truth " + WithUnit(m.travel_true_z_m, "m"));
     const double step_err = m.step_height_error_max_m;
-    judged("step height error, worst step", WithUnit(1e3 * step_err, "mm"), AtMost(1e3 * kStepErrorMax_m, "mm"),
-           "our aim: each mid-stance platform height within 5 mm of the commanded ground", step_err <= kStepErrorMax_m);
+    t.AddJudged("step height error, worst step", WithUnit(1e3 * step_err, "mm"), AtMost(1e3 * kStepErrorMax_m, "mm"),
+                "our aim: each mid-stance platform height within 5 mm of the commanded ground",
+                step_err <= kStepErrorMax_m);
   }
+}
+
+void AddSafetyAndLoopRows(MetricRows& t, const rj::ReplayResult& r) {
+  const rj::ReplayMetrics& m = r.metrics;
   const auto lv = static_cast<double>(m.limit_violations);
   const auto stops = static_cast<double>(m.safe_stops);
-  judged("limit violations (cycles beyond travel)", Count(lv), "0", "the workspace: paper sec 2.1", lv == 0);
+  t.AddJudged("limit violations (cycles beyond travel)", Count(lv), "0", "the workspace: paper sec 2.1", lv == 0);
   const double fault = static_cast<int>(m.first_fault);
   const std::string fault_name = control::FaultName(m.first_fault);
-  judged("first fault in the log", Count(fault) + " " + fault_name, "0 none", "supervisor (latched)", fault == 0);
-  judged("safe stops", Count(stops) + (stops > 0 ? " (" + fault_name + ")" : ""), "0", "", stops == 0);
+  t.AddJudged("first fault in the log", Count(fault) + " " + fault_name, "0 none", "supervisor (latched)", fault == 0);
+  t.AddJudged("safe stops", Count(stops) + (stops > 0 ? " (" + fault_name + ")" : ""), "0", "", stops == 0);
   const double rtf = r.loop.realtime_factor;
   if (r.options.realtime) {
     const auto overruns = static_cast<double>(r.loop.overruns);
-    judged("overruns", Count(overruns), "0", "real-time loop", overruns == 0);
+    t.AddJudged("overruns", Count(overruns), "0", "real-time loop", overruns == 0);
   } else {
-    judged("real-time factor", Fmt("%.0f", rtf) + "×", AtLeast(kRealtimeFactorMin) + "×",
-           "our aim: a replay 20× faster than real time", rtf >= kRealtimeFactorMin);
+    t.AddJudged("real-time factor", Fmt("%.0f", rtf) + "×", AtLeast(kRealtimeFactorMin) + "×",
+                "our aim: a replay 20× faster than real time", rtf >= kRealtimeFactorMin);
   }
-  info("control step time, median / p99", V(r.loop.step_median_us) + " / " + V(r.loop.step_p99_us) + " µs", "");
-  info("cycles", Count(static_cast<double>(r.loop.cycles)), "");
-  return rows;
+  t.AddInfo("control step time, median / p99", V(r.loop.step_median_us) + " / " + V(r.loop.step_p99_us) + " µs", "");
+  t.AddInfo("cycles", Count(static_cast<double>(r.loop.cycles)), "");
+}
+
+}  // namespace
+
+std::vector<MetricRow> ReplayMetricRows(const rj::ReplayResult& r) {
+  MetricRows t;
+  AddGaitRows(t, r.metrics);
+  AddSwingRows(t, r.metrics);
+  AddDelayRows(t, r);
+  AddSpeedAndTravelRows(t, r);
+  AddSafetyAndLoopRows(t, r);
+  return t.rows;
 }
 
 rp::Figure ReplayTrackingFigure(const rj::ReplayResult& r, int foot, const ReportOptions& o) {
@@ -523,24 +554,21 @@ std::vector<std::vector<rp::Cell>> Transitions(const rj::ReplayResult& r, std::s
   return rows;
 }
 
-RunReport Build(const rj::ReplayResult& r, const ReportOptions& o) {
-  if (r.rows.empty()) throw InputError("replay report: the run has no log rows");
-  const auto step = [&] {
-    if (o.on_step) o.on_step();
-  };
-  const rj::ReplayMetrics& m = r.metrics;
-  const bool realtime = r.options.realtime;
-  RunReport out(std::string(realtime ? "Real-time sim rig run: " : "Closed-loop replay: ") + r.trial_name + ", " +
-                r.options.terrain.kind + " terrain, " +
-                (r.options.bed == "scaled" ? sim::GaitScalingSummary(r.gait_scaling)
-                                           : "stretched bed, time scale " + V(r.options.time_scale)));
-  rp::Report& rep = out.page;
-  const auto rows = ReplayMetricRows(r);
+std::string ReplayTitle(const rj::ReplayResult& r) {
+  return std::string(r.options.realtime ? "Real-time sim rig run: " : "Closed-loop replay: ") + r.trial_name + ", " +
+         r.options.terrain.kind + " terrain, " +
+         (r.options.bed == "scaled" ? sim::GaitScalingSummary(r.gait_scaling)
+                                    : "stretched bed, time scale " + V(r.options.time_scale));
+}
+
+void AddMissedTargetsWarning(rp::Report& rep, const std::vector<MetricRow>& rows) {
   std::size_t bad = 0;
   for (const auto& row : rows) bad += row.judged && !row.good;
   if (bad > 0)
     rep.Warning(std::to_string(bad) + " figure(s) miss their target: see the metrics table (marked “over limit”).");
+}
 
+void AddSummary(rp::Report& rep, const rj::ReplayResult& r) {
   const auto& ax = r.profile.x.admittance;
   const auto& az = r.profile.z.admittance;
   rep.Section("Summary").KeyValues(
@@ -558,9 +586,12 @@ RunReport Build(const rj::ReplayResult& r, const ReportOptions& o) {
         ax.discretisation + (ax.provenance.empty() ? "" : ", " + ax.provenance)},
        {"admittance z", "m_v " + V(az.mass_kg) + " kg, c_v " + V(az.damping_Ns_per_m) + " N·s/m", "",
         az.discretisation + (az.provenance.empty() ? "" : ", " + az.provenance)},
-       {"loop", realtime ? "real time" : "as fast as possible", "", "real-time factor " + V(r.loop.realtime_factor)},
+       {"loop", r.options.realtime ? "real time" : "as fast as possible", "",
+        "real-time factor " + V(r.loop.realtime_factor)},
        {"sensor-noise seed", std::to_string(r.options.seed), "", ""}});
+}
 
+void AddMetricsTable(rp::Report& rep, const std::vector<MetricRow>& rows) {
   std::vector<std::vector<rp::Cell>> table;
   for (const auto& row : rows)
     table.push_back({row.name, row.judged ? Judged(row.value, row.good) : rp::Cell(row.value),
@@ -571,123 +602,140 @@ RunReport Build(const rj::ReplayResult& r, const ReportOptions& o) {
              "Swing forces: |f| measured by the sensor while the user is truly in swing. Tracking: |v_cmd − v| (2-D) in "
              "the controller's swing. Velocity delay: the lag maximising the cross-correlation of the commanded and "
              "measured velocity over the swings, outside the transition windows.");
+}
 
-  {
-    // The paper's section-6 figures beside this run's, measured as `forcebot validate` measures them.
-    // Judged only where the paper's figures apply: its configuration on flat ground at 0.4 m/s (the shipped one
-    // is meant to land below the band).
-    const rj::PaperComparable c = rj::ComparableFromReplay(r);
-    const bool judge = r.options.controller == "paper" && r.options.terrain.kind == "flat" &&
-                       std::abs(r.speed_cmd_mps - 0.4) < 0.01;
-    std::vector<std::vector<rp::Cell>> paper;
-    for (std::size_t i = 0; i < rj::kNumPaperFigures; ++i) {
-      const rj::PaperFigure& f = rj::kPaperFigures[i];
-      const double v = rj::FigureValue(c, i);
-      paper.push_back({f.key, f.paper, V(f.lo, 3) + " .. " + V(f.hi, 3) + " " + f.unit,
-                       std::isnan(v)  ? rp::Cell("n/a")
-                       : judge        ? Judged(WithUnit(v, f.unit, 3), v >= f.lo && v <= f.hi)
-                                      : rp::Cell(WithUnit(v, f.unit, 3))});
-    }
-    rep.Table("The paper's figures (section 6, flat ground at 0.4 m/s) beside this run",
-              {"figure", "paper", "tolerance", "this run"}, paper,
-              "Tolerances and why: design/replay/paper_validation.hpp; `forcebot validate` runs every trial with the "
-              "paper's configuration and the shipped one. Bed: " + r.options.bed + ".");
+// The paper's section-6 figures beside this run's, measured as `forcebot validate` measures them. Judged only
+// where the paper's figures apply: its configuration on flat ground at 0.4 m/s (the shipped one is meant to land
+// below the band).
+void AddPaperTable(rp::Report& rep, const rj::ReplayResult& r) {
+  const rj::PaperComparable c = rj::ComparableFromReplay(r);
+  const bool judge = r.options.controller == "paper" && r.options.terrain.kind == "flat" &&
+                     std::abs(r.speed_cmd_mps - 0.4) < 0.01;
+  std::vector<std::vector<rp::Cell>> paper;
+  for (std::size_t i = 0; i < rj::kNumPaperFigures; ++i) {
+    const rj::PaperFigure& f = rj::kPaperFigures[i];
+    const double v = rj::FigureValue(c, i);
+    paper.push_back({f.key, f.paper, V(f.lo, 3) + " .. " + V(f.hi, 3) + " " + f.unit,
+                     std::isnan(v)  ? rp::Cell("n/a")
+                     : judge        ? Judged(WithUnit(v, f.unit, 3), v >= f.lo && v <= f.hi)
+                                    : rp::Cell(WithUnit(v, f.unit, 3))});
   }
+  rep.Table("The paper's figures (section 6, flat ground at 0.4 m/s) beside this run",
+            {"figure", "paper", "tolerance", "this run"}, paper,
+            "Tolerances and why: design/replay/paper_validation.hpp; `forcebot validate` runs every trial with the "
+            "paper's configuration and the shipped one. Bed: " + r.options.bed + ".");
+}
 
+void AddTrackingFigure(RunReport& out, const rj::ReplayResult& r, const ReportOptions& o) {
+  rp::Report& rep = out.page;
   rep.Section("1. Velocity tracking");
   rep.Paragraph("The paper's first measurement, right foot. Target: the velocity the controller commands (the "
                 "admittance's output in swing, the walking speed in stance); actual: the platform's measured velocity. "
                 "Stance (the controller's phase) shaded. The error spikes at the transitions, where the target jumps.");
   out.Plot(ReplayTrackingFigure(r, 0, o), "replay_tracking.png",
            "Velocity tracking of the right foot: target, actual and error per axis; the 100 mm/s line is the paper's level.");
-  step();
-  {
-    std::vector<std::vector<rp::Cell>> delays;
-    for (int foot = 0; foot < 2; ++foot) {
-      const TrackingDelay d = EstimateTrackingDelay(r, foot);
-      for (const auto& [axis, e] : {std::pair<const char*, const DelayEstimate*>{"x", &d.x}, {"z", &d.z}}) {
-        const auto& vl = axis[0] == 'x' ? r.profile.x.velocity_loop : r.profile.z.velocity_loop;
-        const bool ok = e->segments > 0;
-        delays.push_back({std::string(FootName(foot)) + " " + axis, ok ? Judged(WithUnit(e->pooled_ms, "ms", 2), e->pooled_ms <= kPaperDelayMax_ms) : rp::Cell("—"),
-                          ok ? V(e->pooled_correlation, 3) : "—",
-                          ok ? V(e->min_ms, 2) + " / " + V(e->median_ms, 2) + " / " + V(e->max_ms, 2) + " ms" : "—",
-                          std::to_string(e->segments), WithUnit(1e3 * (vl.delay_s + vl.tau_s), "ms", 2)});
-      }
-    }
-    rep.Table("Delay of the actual velocity behind the target, in swing (cross-correlation, lags 0–150 ms)",
-              {"foot, axis", "delay (pooled)", "correlation", "per swing min / median / max", "swings", "velocity loop: delay + τ"},
-              delays, "The paper measures 6–20 ms outside the transitions (4–6 ms of it communication). The last column is "
-                      "what the profile's velocity-loop model alone gives.");
-  }
+}
 
-  rep.Section("2. Interaction force along the foot path");
-  rep.Paragraph("The paper's second measurement: the force the sensor measures on the platform, drawn as vectors "
-                "along the platform's x-z path over the last whole gait cycles of the right foot. Swing forces (what the "
-                "user pushes to move the platform) and stance forces (the user's weight on the virtual ground) are drawn "
-                "at different scales; both keys are in the legend.");
+void AddDelayTable(rp::Report& rep, const rj::ReplayResult& r) {
+  std::vector<std::vector<rp::Cell>> delays;
+  for (int foot = 0; foot < 2; ++foot) {
+    const TrackingDelay d = EstimateTrackingDelay(r, foot);
+    for (const auto& [axis, e] : {std::pair<const char*, const DelayEstimate*>{"x", &d.x}, {"z", &d.z}}) {
+      const auto& vl = axis[0] == 'x' ? r.profile.x.velocity_loop : r.profile.z.velocity_loop;
+      const bool ok = e->segments > 0;
+      delays.push_back({std::string(FootName(foot)) + " " + axis,
+                        ok ? Judged(WithUnit(e->pooled_ms, "ms", 2), e->pooled_ms <= kPaperDelayMax_ms) : rp::Cell("—"),
+                        ok ? V(e->pooled_correlation, 3) : "—",
+                        ok ? V(e->min_ms, 2) + " / " + V(e->median_ms, 2) + " / " + V(e->max_ms, 2) + " ms" : "—",
+                        std::to_string(e->segments), WithUnit(1e3 * (vl.delay_s + vl.tau_s), "ms", 2)});
+    }
+  }
+  rep.Table("Delay of the actual velocity behind the target, in swing (cross-correlation, lags 0–150 ms)",
+            {"foot, axis", "delay (pooled)", "correlation", "per swing min / median / max", "swings",
+             "velocity loop: delay + τ"},
+            delays, "The paper measures 6–20 ms outside the transitions (4–6 ms of it communication). The last column is "
+                    "what the profile's velocity-loop model alone gives.");
+}
+
+void AddForcePathFigure(RunReport& out, const rj::ReplayResult& r, const ReportOptions& o) {
+  out.page.Section("2. Interaction force along the foot path");
+  out.page.Paragraph("The paper's second measurement: the force the sensor measures on the platform, drawn as vectors "
+                     "along the platform's x-z path over the last whole gait cycles of the right foot. Swing forces "
+                     "(what the user pushes to move the platform) and stance forces (the user's weight on the virtual "
+                     "ground) are drawn at different scales; both keys are in the legend.");
   out.Plot(ReplayForcePathFigure(r, 0, o), "replay_force_path.png",
            "Interaction-force vectors along the right platform's path, " + r.options.terrain.kind +
                " terrain (x, z to the same scale).");
-  step();
+}
 
-  rep.Section("3. Force, velocity and position per axis");
-  rep.Paragraph("The paper's third measurement, right foot, stance shaded: the interaction force (dotted: 40 N, dashed: "
-                "60 N, the paper's levels), the platform's velocity and position per axis. The force axes span the swing "
-                "forces; in stance the user's weight (Z) and the belt's drag (X) run off the scale.");
+void AddAxesFigure(RunReport& out, const rj::ReplayResult& r, const ReportOptions& o) {
+  out.page.Section("3. Force, velocity and position per axis");
+  out.page.Paragraph("The paper's third measurement, right foot, stance shaded: the interaction force (dotted: 40 N, "
+                     "dashed: 60 N, the paper's levels), the platform's velocity and position per axis. The force axes "
+                     "span the swing forces; in stance the user's weight (Z) and the belt's drag (X) run off the scale.");
   out.Plot(ReplayAxesFigure(r, 0, o), "replay_axes.png", "Force, velocity and position of the right platform per axis.");
-  step();
+}
 
-  rep.Section("Walking speed and travel");
+void AddSpeedFigure(RunReport& out, const rj::ReplayResult& r, const ReportOptions& o) {
+  out.page.Section("Walking speed and travel");
   out.Plot(ReplaySpeedFigure(r, o), "replay_speed.png",
            "The controller's walking speed against the truth and the stance platforms' −v_x (the paper's figure "
            "of the dynamic speed), and the travel it integrates (d_x, d_z) against the truth.");
-  step();
+}
 
-  rep.Section("Fault timeline");
+void AddFaultFigure(RunReport& out, const rj::ReplayResult& r, const ReportOptions& o) {
+  out.page.Section("Fault timeline");
   out.Plot(ReplayFaultFigure(r, o), "replay_faults.png", "Supervisor mode and fault code against time.");
-  step();
+}
+
+void AddTransitionsTable(rp::Report& rep, const rj::ReplayResult& r) {
   std::size_t total = 0;
   const auto transitions = Transitions(r, 20, total);
   rep.Table("Mode and fault changes" + (total > transitions.size() ? " (the first " + std::to_string(transitions.size()) +
                                                                           " of " + std::to_string(total) + ")"
                                                                     : std::string()),
             {"time", "mode", "fault"}, transitions);
+}
 
-  if (!m.steps.empty()) {
-    std::vector<std::vector<rp::Cell>> st;
-    const std::size_t max_rows = 30;
-    for (const rj::StepHeight& s : m.steps) {
-      if (st.size() >= max_rows) break;
-      const double err = s.error_m;
-      st.push_back({FootName(s.foot), Fmt("%.3f s", s.t_s), Fmt("%.4f m", s.ground_z_m), Fmt("%.4f m", s.platform_z_m),
-                    r.options.terrain.kind == "slope" ? rp::Cell(Fmt("%+.1f mm", 1e3 * err))
-                                                      : Judged(Fmt("%+.1f mm", 1e3 * err), std::abs(err) <= kStepErrorMax_m)});
-    }
-    rep.Section("Step heights")
-        .Table("Per landed step: the commanded ground and the platform's mid-stance height" +
-                   (m.steps.size() > st.size() ? " (the first " + std::to_string(st.size()) + " of " +
-                                                     std::to_string(m.steps.size()) + ")"
-                                                 : std::string()),
-               {"foot", "heel strike", "commanded ground", "platform, mid-stance", "error"}, st,
-               r.options.terrain.kind == "slope" ? "On a slope the ground moves under the stance foot: no target per step."
-                                                 : "Target: each mid-stance platform height within 5 mm of the commanded ground.");
+void AddStepHeights(rp::Report& rep, const rj::ReplayResult& r) {
+  const rj::ReplayMetrics& m = r.metrics;
+  if (m.steps.empty()) return;
+  std::vector<std::vector<rp::Cell>> st;
+  const std::size_t max_rows = 30;
+  for (const rj::StepHeight& s : m.steps) {
+    if (st.size() >= max_rows) break;
+    const double err = s.error_m;
+    st.push_back({FootName(s.foot), Fmt("%.3f s", s.t_s), Fmt("%.4f m", s.ground_z_m), Fmt("%.4f m", s.platform_z_m),
+                  r.options.terrain.kind == "slope" ? rp::Cell(Fmt("%+.1f mm", 1e3 * err))
+                                                    : Judged(Fmt("%+.1f mm", 1e3 * err), std::abs(err) <= kStepErrorMax_m)});
   }
+  rep.Section("Step heights")
+      .Table("Per landed step: the commanded ground and the platform's mid-stance height" +
+                 (m.steps.size() > st.size() ? " (the first " + std::to_string(st.size()) + " of " +
+                                                   std::to_string(m.steps.size()) + ")"
+                                               : std::string()),
+             {"foot", "heel strike", "commanded ground", "platform, mid-stance", "error"}, st,
+             r.options.terrain.kind == "slope" ? "On a slope the ground moves under the stance foot: no target per step."
+                                               : "Target: each mid-stance platform height within 5 mm of the commanded ground.");
+}
 
+void AddVirtualUser(rp::Report& rep, const rj::ReplayResult& r) {
   rep.Section("The virtual user");
   std::vector<rp::KeyValue> user;
-  {
-    const nlohmann::json um = nlohmann::json::parse(sim::UserModelJson(r.user_model));
-    for (auto it = um.begin(); it != um.end(); ++it) {
-      if (it.key() == "law") continue;
-      const auto [name, unit] = KeyAndUnit(it.key());
-      user.push_back({name, JsonText(it.value()), unit, ""});
-    }
+  const nlohmann::json um = nlohmann::json::parse(sim::UserModelJson(r.user_model));
+  for (auto it = um.begin(); it != um.end(); ++it) {
+    if (it.key() == "law") continue;
+    const auto [name, unit] = KeyAndUnit(it.key());
+    user.push_back({name, JsonText(it.value()), unit, ""});
   }
   rep.Paragraph("Echoed from the simulation (replay.json user_model), so a result cannot hide a softened user.");
   rep.KeyValues("Virtual user parameters", user);
   if (!r.user_model.law.empty()) rep.Note("User force law: " + r.user_model.law);
+}
 
-  rep.Section("The rig during the run");
+// The render strip (calls o.on_step once).
+void AddRigStrip(RunReport& out, const rj::ReplayResult& r, const ReportOptions& o) {
+  out.page.Section("The rig during the run");
   const auto track = [](const FootLog& f) {
     PlatformTrack t;
     t.t_s = f.t_s;
@@ -698,6 +746,35 @@ RunReport Build(const rj::ReplayResult& r, const ReportOptions& o) {
   };
   AddRenderStrip(out, track(FootOf(r, 0)), track(FootOf(r, 1)), GeometryFromProfile(r.profile), "replay_strip.png",
                  "this run (the controller's phases)", o);
+}
+
+// The page, section by section; o.on_step after each picture.
+RunReport Build(const rj::ReplayResult& r, const ReportOptions& o) {
+  if (r.rows.empty()) throw InputError("replay report: the run has no log rows");
+  const auto step = [&] {
+    if (o.on_step) o.on_step();
+  };
+  RunReport out(ReplayTitle(r));
+  const auto rows = ReplayMetricRows(r);
+  AddMissedTargetsWarning(out.page, rows);
+  AddSummary(out.page, r);
+  AddMetricsTable(out.page, rows);
+  AddPaperTable(out.page, r);
+  AddTrackingFigure(out, r, o);
+  step();
+  AddDelayTable(out.page, r);
+  AddForcePathFigure(out, r, o);
+  step();
+  AddAxesFigure(out, r, o);
+  step();
+  AddSpeedFigure(out, r, o);
+  step();
+  AddFaultFigure(out, r, o);
+  step();
+  AddTransitionsTable(out.page, r);
+  AddStepHeights(out.page, r);
+  AddVirtualUser(out.page, r);
+  AddRigStrip(out, r, o);
   return out;
 }
 

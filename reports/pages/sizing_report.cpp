@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 #include "control/common/input_error.hpp"
 #include "design/sizing/drivetrain.hpp"
@@ -411,17 +412,7 @@ void AddUnverifiedDependencies(rp::Report& rep, const sz::SizeResult& r) {
             rows);
 }
 
-RunReport Build(const sz::SizeResult& r, const ReportOptions& o) {
-  if (r.x.sweep.empty() || r.z.sweep.empty()) throw InputError("sizing report: the result has no candidates");
-  const auto step = [&] {
-    if (o.on_step) o.on_step();
-  };
-  const std::string trial = std::filesystem::path(r.trial.markers_file).filename().string();
-  RunReport out("Actuator sizing: " + trial);
-  rp::Report& rep = out.page;
-  if (!r.passes)
-    rep.Warning("Not every axis has a passing drivetrain, or the trajectory does not fit the workspace: see the "
-                "selection and the candidates below.");
+void AddSummary(rp::Report& rep, const sz::SizeResult& r) {
   const sz::Candidate& cx = Chosen(r.x);
   const sz::Candidate& cz = Chosen(r.z);
   const auto sel = [&](const sz::AxisResult& a, const sz::Candidate& c) -> rp::KeyValue {
@@ -445,18 +436,16 @@ RunReport Build(const sz::SizeResult& r, const ReportOptions& o) {
                                     " m, z " + Fmt("%.3f", r.z.workspace.demand) + " of " + Fmt("%.3f", r.z.workspace.limit) + " m",
                    "", r.x.workspace.passes && r.z.workspace.passes ? "fits" : "does not fit",
                    r.x.workspace.passes && r.z.workspace.passes ? rp::Mark::kGood : rp::Mark::kBad}});
+}
 
-  rep.Section("The paper's Table 1 beside ours");
-  AddTable1(rep, r);
-
-  rep.Section("Selection, with margins");
-  AddSelection(rep, r);
-
-  rep.Section("Torque and speed against time");
-  rep.Paragraph("Each axis of the selected drivetrain, right foot (left column) and left foot (right column), stance "
-                "shaded. Dashed lines: the motor's rated (blue) and momentary (vermillion) torque and its rated and "
-                "maximum speed; dotted green: the RMS torque over whole gait cycles, the figure the rated torque "
-                "limits. The peak torque is checked against the momentary limit, the RMS against the rated one.");
+// The motor-shaft and gearbox-output figures per axis; step() after each.
+void AddTimeFigures(RunReport& out, const sz::SizeResult& r, const ReportOptions& o, const std::function<void()>& step) {
+  out.page.Section("Torque and speed against time");
+  out.page.Paragraph("Each axis of the selected drivetrain, right foot (left column) and left foot (right column), "
+                     "stance shaded. Dashed lines: the motor's rated (blue) and momentary (vermillion) torque and its "
+                     "rated and maximum speed; dotted green: the RMS torque over whole gait cycles, the figure the rated "
+                     "torque limits. The peak torque is checked against the momentary limit, the RMS against the rated "
+                     "one.");
   for (const sz::AxisResult* a : {&r.x, &r.z}) {
     out.Plot(TimeFigure(r, *a, true, o), "sizing_" + a->axis + "_motor.png",
              std::string(AxisName(*a)) + " axis at the motor shaft: the motor's own limits.");
@@ -466,21 +455,29 @@ RunReport Build(const sz::SizeResult& r, const ReportOptions& o) {
              "efficiency, ÷ ratio), the gearbox's own torque limits (purple) and the paper's simulated need (grey).");
     step();
   }
+}
 
-  rep.Section("Operating points over the motor envelopes");
-  rep.Paragraph("Every 4th sample's |motor speed|, |motor torque| (both feet) over the continuous (rated) and "
-                "momentary regions of each top candidate's motor: the selected one, the paper's drivetrain and the next "
-                "passing ones with another motor or ratio. Black circles: right foot; vermillion triangles: left foot; "
-                "orange diamonds: each foot's RMS speed and RMS torque over whole gait cycles, which must lie in the "
-                "continuous region. The catalog gives no torque-speed curve above rated speed, so the regions are drawn "
-                "flat to the maximum speed (real servo curves fall there: check the vendor's curve).");
+// The envelope figure per axis; step() after each.
+void AddEnvelopeFigures(RunReport& out, const sz::SizeResult& r, const ReportOptions& o,
+                        const std::function<void()>& step) {
+  out.page.Section("Operating points over the motor envelopes");
+  out.page.Paragraph("Every 4th sample's |motor speed|, |motor torque| (both feet) over the continuous (rated) and "
+                     "momentary regions of each top candidate's motor: the selected one, the paper's drivetrain and the "
+                     "next passing ones with another motor or ratio. Black circles: right foot; vermillion triangles: "
+                     "left foot; orange diamonds: each foot's RMS speed and RMS torque over whole gait cycles, which "
+                     "must lie in the continuous region. The catalog gives no torque-speed curve above rated speed, so "
+                     "the regions are drawn flat to the maximum speed (real servo curves fall there: check the vendor's "
+                     "curve).");
   for (const sz::AxisResult* a : {&r.x, &r.z}) {
     out.Plot(EnvelopeFigure(r, *a, o), "sizing_" + a->axis + "_envelope.png",
              std::string(AxisName(*a)) + " axis: operating points over the envelopes of the top candidates.");
     step();
   }
+}
 
-  rep.Section("The rig during the trial");
+// The render strip (calls o.on_step once).
+void AddRigStrip(RunReport& out, const sz::SizeResult& r, const ReportOptions& o) {
+  out.page.Section("The rig during the trial");
   const auto track = [](const sz::FootReplay& f) {
     PlatformTrack t;
     t.t_s = f.t_s;
@@ -491,19 +488,42 @@ RunReport Build(const sz::SizeResult& r, const ReportOptions& o) {
   };
   AddRenderStrip(out, track(r.right), track(r.left), GeometryFromProfile(r.rig), "sizing_strip.png",
                  "the sizing replay (platform point placed in the workspace)", o);
+}
 
+void AddNotes(rp::Report& rep, const sz::SizeResult& r) {
+  if (r.notes.empty() && r.trial.notes.empty()) return;
+  std::vector<std::string> notes = r.trial.notes;
+  notes.insert(notes.end(), r.notes.begin(), r.notes.end());
+  rep.Section("Notes").Bullets(notes);
+}
+
+// The page, section by section; o.on_step after each picture.
+RunReport Build(const sz::SizeResult& r, const ReportOptions& o) {
+  if (r.x.sweep.empty() || r.z.sweep.empty()) throw InputError("sizing report: the result has no candidates");
+  const std::function<void()> step = [&] {
+    if (o.on_step) o.on_step();
+  };
+  const std::string trial = std::filesystem::path(r.trial.markers_file).filename().string();
+  RunReport out("Actuator sizing: " + trial);
+  rp::Report& rep = out.page;
+  if (!r.passes)
+    rep.Warning("Not every axis has a passing drivetrain, or the trajectory does not fit the workspace: see the "
+                "selection and the candidates below.");
+  AddSummary(rep, r);
+  rep.Section("The paper's Table 1 beside ours");
+  AddTable1(rep, r);
+  rep.Section("Selection, with margins");
+  AddSelection(rep, r);
+  AddTimeFigures(out, r, o, step);
+  AddEnvelopeFigures(out, r, o, step);
+  AddRigStrip(out, r, o);
   rep.Section("Candidates");
   AddCandidates(rep, r, o.candidates_shown);
-
   rep.Section("Assumptions");
   AddAssumptions(rep, r);
   rep.Section("Unverified values the selection depends on");
   AddUnverifiedDependencies(rep, r);
-  if (!r.notes.empty() || !r.trial.notes.empty()) {
-    std::vector<std::string> notes = r.trial.notes;
-    notes.insert(notes.end(), r.notes.begin(), r.notes.end());
-    rep.Section("Notes").Bullets(notes);
-  }
+  AddNotes(rep, r);
   return out;
 }
 
