@@ -190,44 +190,42 @@ std::vector<double> SimulatePlant(const PlantModel& model, const std::vector<dou
   return y;
 }
 
-PlantFit FitPlant(const std::vector<double>& u_mps, const std::vector<double>& y_mps,
-                  const std::vector<std::uint8_t>& valid, double dt_s, const PlantFitOptions& o,
-                  const std::string& axis) {
+namespace {
+
+void CheckFitInputs(const std::vector<double>& u_mps, const std::vector<double>& y_mps,
+                    const std::vector<std::uint8_t>& valid, double dt_s, const PlantFitOptions& o,
+                    const std::string& axis) {
   if (u_mps.size() != y_mps.size() || (!valid.empty() && valid.size() != u_mps.size()))
     throw InputError("FitPlant " + axis + ": command, measurement and valid flags differ in length");
   if (!(dt_s > 0)) throw InputError("FitPlant " + axis + ": sample period must be > 0");
   if (!(o.gain_min > 0 && o.gain_min < o.gain_max && o.tau_min_s > 0 && o.tau_min_s < o.tau_max_s &&
         o.delay_min_s >= 0 && o.delay_min_s < o.delay_max_s))
     throw InputError("FitPlant " + axis + ": parameter bounds are empty or invalid");
+}
 
-  PlantFit fit;
-  fit.axis = axis;
-  fit.dt_s = dt_s;
+// The data: the command held over its NaN rows, and the segments of valid rows at least min_segment_samples long.
+FitData PrepareData(const std::vector<double>& u_mps, const std::vector<double>& y_mps,
+                    const std::vector<std::uint8_t>& valid, double dt_s, const PlantFitOptions& o) {
   const std::size_t N = u_mps.size();
-  const std::string name = axis.empty() ? std::string("axis") : "axis " + axis;
-
-  // --- Data: held command, valid rows, segments.
   FitData d;
   d.dt_s = dt_s;
   d.y = y_mps;
   d.u.resize(N, 0.0);
-  {
-    double last = std::numeric_limits<double>::quiet_NaN();
-    for (std::size_t k = 0; k < N; ++k)
-      if (std::isfinite(u_mps[k])) {
-        last = u_mps[k];
-        break;
-      }
-    for (std::size_t k = 0; k < N; ++k) {
-      if (std::isfinite(u_mps[k])) last = u_mps[k];
-      d.u[k] = std::isfinite(last) ? last : 0.0;
+  double last = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < N; ++k)
+    if (std::isfinite(u_mps[k])) {
+      last = u_mps[k];
+      break;
     }
+  for (std::size_t k = 0; k < N; ++k) {
+    if (std::isfinite(u_mps[k])) last = u_mps[k];
+    d.u[k] = std::isfinite(last) ? last : 0.0;
   }
+  const auto ok = [&](std::size_t i) {
+    return std::isfinite(u_mps[i]) && std::isfinite(y_mps[i]) && (valid.empty() || valid[i] != 0);
+  };
   std::size_t k = 0;
   while (k < N) {
-    auto ok = [&](std::size_t i) {
-      return std::isfinite(u_mps[i]) && std::isfinite(y_mps[i]) && (valid.empty() || valid[i] != 0);
-    };
     if (!ok(k)) {
       ++k;
       continue;
@@ -240,70 +238,69 @@ PlantFit FitPlant(const std::vector<double>& u_mps, const std::vector<double>& y
     }
     k = e;
   }
-  fit.segments = d.segments.size();
-  fit.samples_used = d.residuals;
+  return d;
+}
 
-  // --- Excitation: the command's spread and where its power sits.
-  {
-    double su = 0, suu = 0, sdu = 0, sdudu = 0;
-    std::size_t nu = 0, ndu = 0;
-    for (const Segment& s : d.segments)
-      for (std::size_t i = s.begin; i < s.end; ++i) {
-        su += d.u[i];
-        suu += d.u[i] * d.u[i];
-        ++nu;
-        if (i > s.begin) {
-          const double du = (d.u[i] - d.u[i - 1]) / dt_s;
-          sdu += du;
-          sdudu += du * du;
-          ++ndu;
-        }
+// Excitation: the command's spread and where its power sits (command_std_mps, command_rms_frequency_hz).
+void MeasureExcitation(const FitData& d, PlantFit& fit) {
+  double su = 0, suu = 0, sdu = 0, sdudu = 0;
+  std::size_t nu = 0, ndu = 0;
+  for (const Segment& s : d.segments)
+    for (std::size_t i = s.begin; i < s.end; ++i) {
+      su += d.u[i];
+      suu += d.u[i] * d.u[i];
+      ++nu;
+      if (i > s.begin) {
+        const double du = (d.u[i] - d.u[i - 1]) / d.dt_s;
+        sdu += du;
+        sdudu += du * du;
+        ++ndu;
       }
-    if (nu > 1) fit.command_std_mps = std::sqrt(std::max(0.0, suu / nu - (su / nu) * (su / nu)));
-    if (ndu > 1 && fit.command_std_mps > 0) {
-      const double sd_du = std::sqrt(std::max(0.0, sdudu / ndu - (sdu / ndu) * (sdu / ndu)));
-      fit.command_rms_frequency_hz = sd_du / (2.0 * M_PI * fit.command_std_mps);
     }
+  if (nu > 1) fit.command_std_mps = std::sqrt(std::max(0.0, suu / nu - (su / nu) * (su / nu)));
+  if (ndu > 1 && fit.command_std_mps > 0) {
+    const double sd_du = std::sqrt(std::max(0.0, sdudu / ndu - (sdu / ndu) * (sdu / ndu)));
+    fit.command_rms_frequency_hz = sd_du / (2.0 * M_PI * fit.command_std_mps);
   }
+}
+
+// Why the data cannot identify the axis before any fit (too few samples, a command that does not move), or "".
+std::string DataTooPoor(const PlantFit& fit, const PlantFitOptions& o, const std::string& name, double dt_s) {
   const double dur_s = static_cast<double>(fit.samples_used) * dt_s;
-  if (fit.samples_used < o.min_samples) {
-    fit.message = name + ": not identifiable: only " + std::to_string(fit.samples_used) +
-                  " valid samples in segments of at least " + std::to_string(o.min_segment_samples) +
-                  " rows (needs " + std::to_string(o.min_samples) + "; rows with NaN or fault != 0 are left out)";
-    return fit;
-  }
-  if (fit.command_std_mps < o.min_command_std_mps) {
-    fit.message = name + ": not identifiable: the command does not excite the axis: std(v_cmd) = " +
-                  Num(fit.command_std_mps, 4) + " m/s over " + Num(dur_s, 1, true) + " s (needs >= " +
-                  Num(o.min_command_std_mps, 3) + " m/s); use a log in which this axis moves";
-    return fit;
-  }
+  if (fit.samples_used < o.min_samples)
+    return name + ": not identifiable: only " + std::to_string(fit.samples_used) +
+           " valid samples in segments of at least " + std::to_string(o.min_segment_samples) + " rows (needs " +
+           std::to_string(o.min_samples) + "; rows with NaN or fault != 0 are left out)";
+  if (fit.command_std_mps < o.min_command_std_mps)
+    return name + ": not identifiable: the command does not excite the axis: std(v_cmd) = " +
+           Num(fit.command_std_mps, 4) + " m/s over " + Num(dur_s, 1, true) + " s (needs >= " +
+           Num(o.min_command_std_mps, 3) + " m/s); use a log in which this axis moves";
+  return "";
+}
 
-  // --- Initial delay: cross-correlation of du and dy.
-  const long n_max = static_cast<long>(std::ceil(o.delay_max_s / dt_s));
-  const long n_min = static_cast<long>(std::ceil(o.delay_min_s / dt_s - 1e-9));
-  {
-    const long L_max = n_max + 12;
-    double best = -std::numeric_limits<double>::infinity();
-    int best_L = 1;
-    for (long L = 0; L <= L_max; ++L) {
-      double c = 0;
-      for (const Segment& s : d.segments)
-        for (std::size_t i = s.begin + 1; i + static_cast<std::size_t>(L) < s.end; ++i) {
-          const double du = d.u[i] - d.u[i - 1];
-          const std::size_t j = i + static_cast<std::size_t>(L);
-          c += du * (d.y[j] - d.y[j - 1]);
-        }
-      if (c > best) {
-        best = c;
-        best_L = static_cast<int>(L);
+// The initial delay: the lag L in [0, L_max] maximising the cross-correlation of du and dy.
+int CrossCorrelationLag(const FitData& d, long L_max) {
+  double best = -std::numeric_limits<double>::infinity();
+  int best_L = 1;
+  for (long L = 0; L <= L_max; ++L) {
+    double c = 0;
+    for (const Segment& s : d.segments)
+      for (std::size_t i = s.begin + 1; i + static_cast<std::size_t>(L) < s.end; ++i) {
+        const double du = d.u[i] - d.u[i - 1];
+        const std::size_t j = i + static_cast<std::size_t>(L);
+        c += du * (d.y[j] - d.y[j - 1]);
       }
+    if (c > best) {
+      best = c;
+      best_L = static_cast<int>(L);
     }
-    fit.crosscorr_lag_cycles = best_L;
   }
-  const long D0 = std::clamp(static_cast<long>(fit.crosscorr_lag_cycles) - 1, n_min, n_max);
+  return best_L;
+}
 
-  // --- Coarse grid over tau (log) x whole-cycle delays; K by least squares.
+// The coarse grid over tau (log) x whole-cycle delays n_min..n_max around D0; K by least squares.
+PlantModel CoarseGrid(const FitData& d, long D0, long n_min, long n_max, const PlantFitOptions& o) {
+  const double dt_s = d.dt_s;
   double best_cost = std::numeric_limits<double>::infinity();
   PlantModel best;
   const int nt = std::max(2, o.tau_grid_points);
@@ -324,10 +321,13 @@ PlantFit FitPlant(const std::vector<double>& u_mps, const std::vector<double>& y
     }
   }
   best.delay_s = std::clamp(best.delay_s, o.delay_min_s, o.delay_max_s);
-  fit.initial = best;
+  return best;
+}
 
-  // --- Refinement: Ceres, output error, Huber, two passes (scale from the previous residuals).
-  double p[3] = {best.gain, best.tau_s, best.delay_s};
+// Refinement from fit.initial: Ceres, output error, Huber, two passes (scale from the previous residuals); then
+// the uncertainty, ceres::Covariance scaled by the residual variance. Fills model, cost, delta, iterations, stds.
+void Refine(const FitData& d, const PlantFitOptions& o, PlantFit& fit) {
+  double p[3] = {fit.initial.gain, fit.initial.tau_s, fit.initial.delay_s};
   ceres::Solver::Summary summary;
   std::unique_ptr<ceres::Problem> problem;
   double delta = 0;
@@ -365,44 +365,43 @@ PlantFit FitPlant(const std::vector<double>& u_mps, const std::vector<double>& y
   fit.final_cost = summary.final_cost;
   fit.huber_delta_mps = delta;
 
-  // --- Quality: NRMSE of the simulated output; robust noise scale.
-  {
-    const std::vector<double> e = Residuals(d, fit.model);
-    double see = 0, sy = 0, syy = 0;
-    std::size_t m = 0;
-    for (const Segment& s : d.segments)
-      for (std::size_t i = s.begin + 1; i < s.end; ++i) {
-        sy += d.y[i];
-        syy += d.y[i] * d.y[i];
-        ++m;
-      }
-    for (double v : e) see += v * v;
-    const double var_y = std::max(0.0, syy / m - (sy / m) * (sy / m));
-    fit.nrmse = var_y > 0 ? std::sqrt(see / m) / std::sqrt(var_y) : std::numeric_limits<double>::infinity();
-    fit.noise_scale_mps = RobustScale(e);
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = 0;
+  co.num_threads = 1;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
+  if (cov.Compute(blocks, problem.get())) {
+    double C[9];
+    cov.GetCovarianceBlock(p, p, C);
+    const double dof = static_cast<double>(std::max<std::size_t>(1, d.residuals - 3));
+    const double s2 = 2.0 * summary.final_cost / dof;
+    fit.gain_std = std::sqrt(std::max(0.0, C[0] * s2));
+    fit.tau_s_std = std::sqrt(std::max(0.0, C[4] * s2));
+    fit.delay_s_std = std::sqrt(std::max(0.0, C[8] * s2));
+    fit.covariance_ok = std::isfinite(fit.gain_std) && std::isfinite(fit.tau_s_std) && std::isfinite(fit.delay_s_std);
   }
+}
 
-  // --- Uncertainty: ceres::Covariance scaled by the residual variance.
-  {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = 0;
-    co.num_threads = 1;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
-    if (cov.Compute(blocks, problem.get())) {
-      double C[9];
-      cov.GetCovarianceBlock(p, p, C);
-      const double dof = static_cast<double>(std::max<std::size_t>(1, d.residuals - 3));
-      const double s2 = 2.0 * summary.final_cost / dof;
-      fit.gain_std = std::sqrt(std::max(0.0, C[0] * s2));
-      fit.tau_s_std = std::sqrt(std::max(0.0, C[4] * s2));
-      fit.delay_s_std = std::sqrt(std::max(0.0, C[8] * s2));
-      fit.covariance_ok = std::isfinite(fit.gain_std) && std::isfinite(fit.tau_s_std) && std::isfinite(fit.delay_s_std);
+// Quality: NRMSE of the simulated output; robust noise scale.
+void MeasureQuality(const FitData& d, PlantFit& fit) {
+  const std::vector<double> e = Residuals(d, fit.model);
+  double see = 0, sy = 0, syy = 0;
+  std::size_t m = 0;
+  for (const Segment& s : d.segments)
+    for (std::size_t i = s.begin + 1; i < s.end; ++i) {
+      sy += d.y[i];
+      syy += d.y[i] * d.y[i];
+      ++m;
     }
-  }
+  for (double v : e) see += v * v;
+  const double var_y = std::max(0.0, syy / m - (sy / m) * (sy / m));
+  fit.nrmse = var_y > 0 ? std::sqrt(see / m) / std::sqrt(var_y) : std::numeric_limits<double>::infinity();
+  fit.noise_scale_mps = RobustScale(e);
+}
 
-  // --- Verdict.
+// The verdict on a fitted model: identifiable, or why not (rank-deficient covariance, too uncertain, a poor fit).
+void Judge(const PlantFitOptions& o, const std::string& name, double dt_s, PlantFit& fit) {
   const std::string excitation = "std(v_cmd) = " + Num(fit.command_std_mps, 3) + " m/s, rms frequency " +
                                  Num(fit.command_rms_frequency_hz, 3) + " Hz";
   const std::string summary_line = "K = " + Num(fit.model.gain, 4) + " +- " + Num(fit.gain_std, 2) +
@@ -413,7 +412,7 @@ PlantFit FitPlant(const std::vector<double>& u_mps, const std::vector<double>& y
   if (!fit.covariance_ok) {
     fit.message = name + ": not identifiable: the covariance of (gain, tau, delay) is rank-deficient: the command (" +
                   excitation + ") does not separate them; " + summary_line;
-    return fit;
+    return;
   }
   std::string weak;
   if (fit.gain_std > o.max_relative_gain_std * fit.model.gain)
@@ -428,16 +427,42 @@ PlantFit FitPlant(const std::vector<double>& u_mps, const std::vector<double>& y
     fit.message = name + ": not identifiable: the uncertainty is too large against the values (" + weak.substr(1) +
                   "): the command (" + excitation + ") has too little bandwidth to tell lag, delay and gain apart; " +
                   summary_line;
-    return fit;
+    return;
   }
   if (!(fit.nrmse <= o.max_nrmse)) {
     fit.message = name + ": not identifiable: the first-order-lag-plus-delay model does not explain the data (nrmse " +
                   Num(fit.nrmse, 3) + " > " + Num(o.max_nrmse, 3) + "); " + summary_line;
-    return fit;
+    return;
   }
   fit.identifiable = true;
   fit.message = name + ": identified from " + std::to_string(fit.samples_used) + " samples in " +
                 std::to_string(fit.segments) + " segment(s) (" + excitation + "): " + summary_line;
+}
+
+}  // namespace
+
+PlantFit FitPlant(const std::vector<double>& u_mps, const std::vector<double>& y_mps,
+                  const std::vector<std::uint8_t>& valid, double dt_s, const PlantFitOptions& o,
+                  const std::string& axis) {
+  CheckFitInputs(u_mps, y_mps, valid, dt_s, o, axis);
+  PlantFit fit;
+  fit.axis = axis;
+  fit.dt_s = dt_s;
+  const std::string name = axis.empty() ? std::string("axis") : "axis " + axis;
+  const FitData d = PrepareData(u_mps, y_mps, valid, dt_s, o);
+  fit.segments = d.segments.size();
+  fit.samples_used = d.residuals;
+  MeasureExcitation(d, fit);
+  fit.message = DataTooPoor(fit, o, name, dt_s);
+  if (!fit.message.empty()) return fit;
+  const long n_max = static_cast<long>(std::ceil(o.delay_max_s / dt_s));
+  const long n_min = static_cast<long>(std::ceil(o.delay_min_s / dt_s - 1e-9));
+  fit.crosscorr_lag_cycles = CrossCorrelationLag(d, n_max + 12);
+  const long D0 = std::clamp(static_cast<long>(fit.crosscorr_lag_cycles) - 1, n_min, n_max);
+  fit.initial = CoarseGrid(d, D0, n_min, n_max, o);
+  Refine(d, o, fit);
+  MeasureQuality(d, fit);
+  Judge(o, name, dt_s, fit);
   return fit;
 }
 
