@@ -47,30 +47,23 @@ bool IsKeyValue(std::string_view line, std::size_t eq) {
   return !key.empty() && key.find_first_of(" \t") == std::string_view::npos;
 }
 
-}  // namespace
+// The header's counts and where they were given (0: not given).
+struct MotHeader {
+  long rows = -1, columns = -1;
+  int rows_line = 0, columns_line = 0;
+};
 
-MotData ReadMot(const std::string& path) {
-  CheckInputFile(path, "a force file (.mot/.sto)");
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open force file (.mot/.sto)");
-  MotData d;
-  d.path = path;
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  if (!lines.empty()) text::StripByteOrderMark(lines.front());
-
-  long n_rows = -1, n_cols = -1;
-  int rows_line = 0, cols_line = 0;
-  std::size_t i = 0;
-  bool ended = false;
+// The header up to and including 'endheader', from line i (0-based; left after it): name, description, key=value
+// pairs and inDegrees into d.
+MotHeader ReadMotHeader(const std::string& path, const std::vector<std::string>& lines, std::size_t& i, MotData& d) {
+  MotHeader h;
   for (; i < lines.size(); ++i) {
     const std::string_view l = Trim(lines[i]);
     const int line_no = static_cast<int>(i + 1);
     if (l.empty()) continue;
     if (text::Lower(l) == "endheader") {
-      ended = true;
       ++i;
-      break;
+      return h;
     }
     const std::size_t eq = l.find('=');
     if (!IsKeyValue(l, eq)) {
@@ -83,11 +76,11 @@ MotData ReadMot(const std::string& path) {
     d.header[key] = value;
     const std::string k = text::Lower(key);
     if (k == "nrows" || k == "datarows") {
-      n_rows = ParseCount(path, line_no, key, value, 1e9, "rows");
-      rows_line = line_no;
+      h.rows = ParseCount(path, line_no, key, value, 1e9, "rows");
+      h.rows_line = line_no;
     } else if (k == "ncolumns" || k == "datacolumns") {
-      n_cols = ParseCount(path, line_no, key, value, 1e5, "columns");
-      cols_line = line_no;
+      h.columns = ParseCount(path, line_no, key, value, 1e5, "columns");
+      h.columns_line = line_no;
     } else if (k == "indegrees") {
       const std::string v = text::Lower(value);
       if (v == "yes" || v == "true") d.in_degrees = true;
@@ -95,60 +88,82 @@ MotData ReadMot(const std::string& path) {
       else throw InputError(Where(path, line_no) + "inDegrees='" + value + "' (expected yes or no)");
     }
   }
-  if (!ended) throw InputError(path + ": no 'endheader' line (not an OpenSim .mot/.sto file?)");
+  throw InputError(path + ": no 'endheader' line (not an OpenSim .mot/.sto file?)");
+}
 
+std::vector<std::string_view> Fields(const std::string& line) {
+  std::vector<std::string_view> f = line.find('\t') != std::string::npos ? text::SplitTabs(line)
+                                                                        : text::SplitWhitespace(line);
+  text::DropTrailingEmpty(f);
+  return f;
+}
+
+// The column label line (line_no, 1-based) into d.labels: time first, as many as the header says.
+void ReadLabels(const std::string& path, const std::string& line, int line_no, const MotHeader& h, MotData& d) {
+  const std::vector<std::string_view> f = Fields(line);
+  for (std::size_t c = 0; c < f.size(); ++c) {
+    const std::string label(Trim(f[c]));
+    if (label.empty())
+      throw InputError(Where(path, line_no) + "column " + std::to_string(c + 1) + " has an empty label");
+    d.labels.push_back(label);
+  }
+  if (d.labels.empty() || text::Lower(d.labels[0]) != "time")
+    throw InputError(Where(path, line_no) + "the first column must be 'time' (found '" +
+                     (d.labels.empty() ? std::string() : d.labels[0]) + "')");
+  if (h.columns >= 0 && static_cast<std::size_t>(h.columns) != d.labels.size())
+    throw InputError(Where(path, line_no) + "header says " + std::to_string(h.columns) + " columns (line " +
+                     std::to_string(h.columns_line) + ") but the label line has " + std::to_string(d.labels.size()));
+}
+
+// One data row appended to d.columns: a value per label, the time finite and increasing.
+void ReadMotRow(const std::string& path, const std::string& line, int line_no, int labels_line, MotData& d) {
+  const std::size_t nc = d.labels.size();
+  const std::vector<std::string_view> f = Fields(line);
+  if (f.size() != nc)
+    throw InputError(Where(path, line_no) + "row has " + std::to_string(f.size()) + " values, expected " +
+                     std::to_string(nc) + " (one per column label on line " + std::to_string(labels_line) + ")");
+  for (std::size_t c = 0; c < nc; ++c) {
+    double v = 0;
+    // nan is kept (OpenSim reads it: a centre of pressure while the foot is in the air); the user of
+    // a column decides where it may be nan. The time column may not.
+    if (!text::ParseDouble(f[c], v) || (c == 0 && std::isnan(v)))
+      throw InputError(Where(path, line_no) + "column '" + d.labels[c] + "': '" + std::string(Trim(f[c])) +
+                       (c == 0 ? "' is not a finite time" : "' is not a number (nor nan)"));
+    d.columns[c].push_back(v);
+  }
+  const std::vector<double>& t = d.columns[0];
+  if (t.size() >= 2 && !(t.back() > t[t.size() - 2]))
+    throw InputError(Where(path, line_no) + "column '" + d.labels[0] + "': time " + std::string(Trim(f[0])) +
+                     " does not increase (previous row, line " + std::to_string(d.line_of_row.back()) + ", has " +
+                     std::to_string(t[t.size() - 2]) + ")");
+  d.line_of_row.push_back(line_no);
+}
+
+}  // namespace
+
+MotData ReadMot(const std::string& path) {
+  CheckInputFile(path, "a force file (.mot/.sto)");
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open force file (.mot/.sto)");
+  MotData d;
+  d.path = path;
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  if (!lines.empty()) text::StripByteOrderMark(lines.front());
+
+  std::size_t i = 0;
+  const MotHeader h = ReadMotHeader(path, lines, i, d);
   while (i < lines.size() && text::IsBlank(lines[i])) ++i;
   if (i >= lines.size()) throw InputError(path + ": no column label line after endheader");
   const int labels_line = static_cast<int>(i + 1);
-  {
-    std::vector<std::string_view> f =
-        lines[i].find('\t') != std::string::npos ? text::SplitTabs(lines[i]) : text::SplitWhitespace(lines[i]);
-    text::DropTrailingEmpty(f);
-    for (std::size_t c = 0; c < f.size(); ++c) {
-      const std::string label(Trim(f[c]));
-      if (label.empty())
-        throw InputError(Where(path, labels_line) + "column " + std::to_string(c + 1) + " has an empty label");
-      d.labels.push_back(label);
-    }
-  }
-  if (d.labels.empty() || text::Lower(d.labels[0]) != "time")
-    throw InputError(Where(path, labels_line) + "the first column must be 'time' (found '" +
-                     (d.labels.empty() ? std::string() : d.labels[0]) + "')");
-  if (n_cols >= 0 && static_cast<std::size_t>(n_cols) != d.labels.size())
-    throw InputError(Where(path, labels_line) + "header says " + std::to_string(n_cols) + " columns (line " +
-                     std::to_string(cols_line) + ") but the label line has " + std::to_string(d.labels.size()));
+  ReadLabels(path, lines[i], labels_line, h, d);
   ++i;
-
-  const std::size_t nc = d.labels.size();
-  d.columns.assign(nc, {});
-  for (; i < lines.size(); ++i) {
-    if (text::IsBlank(lines[i])) continue;
-    const int line_no = static_cast<int>(i + 1);
-    std::vector<std::string_view> f =
-        lines[i].find('\t') != std::string::npos ? text::SplitTabs(lines[i]) : text::SplitWhitespace(lines[i]);
-    text::DropTrailingEmpty(f);
-    if (f.size() != nc)
-      throw InputError(Where(path, line_no) + "row has " + std::to_string(f.size()) + " values, expected " +
-                       std::to_string(nc) + " (one per column label on line " + std::to_string(labels_line) + ")");
-    for (std::size_t c = 0; c < nc; ++c) {
-      double v = 0;
-      // nan is kept (OpenSim reads it: a centre of pressure while the foot is in the air); the user of
-      // a column decides where it may be nan. The time column may not.
-      if (!text::ParseDouble(f[c], v) || (c == 0 && std::isnan(v)))
-        throw InputError(Where(path, line_no) + "column '" + d.labels[c] + "': '" + std::string(Trim(f[c])) +
-                         (c == 0 ? "' is not a finite time" : "' is not a number (nor nan)"));
-      d.columns[c].push_back(v);
-    }
-    const std::vector<double>& t = d.columns[0];
-    if (t.size() >= 2 && !(t.back() > t[t.size() - 2]))
-      throw InputError(Where(path, line_no) + "column '" + d.labels[0] + "': time " + std::string(Trim(f[0])) +
-                       " does not increase (previous row, line " + std::to_string(d.line_of_row.back()) + ", has " +
-                       std::to_string(t[t.size() - 2]) + ")");
-    d.line_of_row.push_back(line_no);
-  }
+  d.columns.assign(d.labels.size(), {});
+  for (; i < lines.size(); ++i)
+    if (!text::IsBlank(lines[i])) ReadMotRow(path, lines[i], static_cast<int>(i + 1), labels_line, d);
   if (d.rows() < 2) throw InputError(path + ": fewer than 2 data rows");
-  if (n_rows >= 0 && static_cast<std::size_t>(n_rows) != d.rows())
-    throw InputError(Where(path, rows_line) + "header says " + std::to_string(n_rows) + " rows but the file has " +
+  if (h.rows >= 0 && static_cast<std::size_t>(h.rows) != d.rows())
+    throw InputError(Where(path, h.rows_line) + "header says " + std::to_string(h.rows) + " rows but the file has " +
                      std::to_string(d.rows()) + " (truncated file?)");
   return d;
 }
