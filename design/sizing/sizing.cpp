@@ -182,23 +182,13 @@ AxisFigures ComputeFigures(const AxisDemand& demand, const DrivetrainParams& dri
   return f;
 }
 
-Candidate EvaluateCandidate(const std::string& axis, const std::vector<AxisDemand>& per_foot, const Motor& motor,
-                            const Gearbox& gearbox, const GearStage& stage, const AxisMechanics& mech,
-                            const Margins& margins) {
-  Candidate c;
-  c.axis = axis;
-  c.motor = motor.id;
-  c.gearbox = gearbox.id;
-  c.gear_ratio = stage.ratio.value;
-  const DrivetrainParams d = MakeDrivetrain(motor, stage, mech);
-  for (const AxisDemand& demand : per_foot) {
-    c.per_foot.push_back(ComputeFigures(demand, d, mech.moving_mass_kg, mech.stage, mech.stroke_m));
-  }
+namespace {
 
-  // Worst over the feet, field by field.
-  AxisFigures& w = c.figures;
-  for (std::size_t k = 0; k < c.per_foot.size(); ++k) {
-    const AxisFigures& f = c.per_foot[k];
+// The worst over the feet, field by field (the stage rows: the foot with the higher demand / limit).
+AxisFigures WorstOverFeet(const std::vector<AxisFigures>& feet, const std::vector<AxisDemand>& per_foot) {
+  AxisFigures w;
+  for (std::size_t k = 0; k < feet.size(); ++k) {
+    const AxisFigures& f = feet[k];
     w.peak_force_N = std::max(w.peak_force_N, f.peak_force_N);
     w.peak_speed_mps = std::max(w.peak_speed_mps, f.peak_speed_mps);
     w.peak_accel_mps2 = std::max(w.peak_accel_mps2, f.peak_accel_mps2);
@@ -219,47 +209,54 @@ Candidate EvaluateCandidate(const std::string& axis, const std::vector<AxisDeman
     }
     w.rms_basis += (k ? "; " : "") + FootName(per_foot[k], static_cast<int>(k)) + ": " + f.rms_basis;
   }
+  return w;
+}
 
-  c.min_margin = kInf;
-  // A rule whose limit may depend on the foot's figures (the stage's speed-dependent rows): the worse foot is
-  // the one with the higher demand / limit.
-  auto add_rule = [&](const char* rule, const char* description, const std::string& unit, double margin,
-                      const std::function<double(const AxisFigures&)>& figure,
-                      const std::function<double(const AxisFigures&)>& limit_of) {
-    RuleCheck r;
-    r.rule = rule;
-    r.description = description;
-    r.unit = unit;
-    r.margin = margin;
-    for (std::size_t k = 0; k < c.per_foot.size(); ++k) {
-      const double v = figure(c.per_foot[k]);
-      const double lim = limit_of(c.per_foot[k]);
-      if (r.foot < 0 || v * r.limit > r.demand * lim) {
-        r.demand = v;
-        r.limit = lim;
-        r.foot = static_cast<int>(k);
-      }
+using FigureOf = std::function<double(const AxisFigures&)>;
+
+// One rule checked on the candidate's feet. Its limit may depend on the foot's figures (the stage's
+// speed-dependent rows): the worse foot is the one with the higher demand / limit. An infinite limit (direct
+// drive) is no check. A failing rule adds its reason.
+void AddRule(Candidate& c, const std::vector<AxisDemand>& per_foot, const char* rule, const char* description,
+             const std::string& unit, double margin, const FigureOf& figure, const FigureOf& limit_of) {
+  RuleCheck r;
+  r.rule = rule;
+  r.description = description;
+  r.unit = unit;
+  r.margin = margin;
+  for (std::size_t k = 0; k < c.per_foot.size(); ++k) {
+    const double v = figure(c.per_foot[k]);
+    const double lim = limit_of(c.per_foot[k]);
+    if (r.foot < 0 || v * r.limit > r.demand * lim) {
+      r.demand = v;
+      r.limit = lim;
+      r.foot = static_cast<int>(k);
     }
-    const double limit = r.limit;
-    if (std::isinf(limit)) return;  // no limit (direct drive): nothing to check
-    r.utilisation = r.demand / limit;
-    const double required = r.demand * (1.0 + margin);
-    r.passes = required <= limit;
-    const double headroom = r.demand > 0 ? limit / r.demand - 1.0 : kInf;
-    c.min_margin = std::min(c.min_margin, headroom);
-    if (!r.passes) {
-      std::ostringstream os;
-      os << description << " " << WithUnit(r.demand, unit) << " ("
-         << FootName(per_foot[static_cast<std::size_t>(r.foot)], r.foot) << ") x (1 + " << Fixed(margin, 2)
-         << ") = " << WithUnit(required, unit) << " > limit " << WithUnit(limit, unit) << ", by "
-         << WithUnit(required - limit, unit);
-      c.reasons.push_back(os.str());
-    }
-    c.checks.push_back(std::move(r));
-  };
-  auto add = [&](const char* rule, const char* description, const std::string& unit, double limit, double margin,
-                 const std::function<double(const AxisFigures&)>& figure) {
-    add_rule(rule, description, unit, margin, figure, [limit](const AxisFigures&) { return limit; });
+  }
+  const double limit = r.limit;
+  if (std::isinf(limit)) return;  // no limit (direct drive): nothing to check
+  r.utilisation = r.demand / limit;
+  const double required = r.demand * (1.0 + margin);
+  r.passes = required <= limit;
+  const double headroom = r.demand > 0 ? limit / r.demand - 1.0 : kInf;
+  c.min_margin = std::min(c.min_margin, headroom);
+  if (!r.passes) {
+    std::ostringstream os;
+    os << description << " " << WithUnit(r.demand, unit) << " ("
+       << FootName(per_foot[static_cast<std::size_t>(r.foot)], r.foot) << ") x (1 + " << Fixed(margin, 2)
+       << ") = " << WithUnit(required, unit) << " > limit " << WithUnit(limit, unit) << ", by "
+       << WithUnit(required - limit, unit);
+    c.reasons.push_back(os.str());
+  }
+  c.checks.push_back(std::move(r));
+}
+
+// The vendor rules of the motor, the gear stage and the linear stage, in this order.
+void AddRules(Candidate& c, const std::vector<AxisDemand>& per_foot, const Motor& motor, const GearStage& stage,
+              const AxisMechanics& mech, const Margins& margins) {
+  const auto add = [&](const char* rule, const char* description, const std::string& unit, double limit,
+                       double margin, const FigureOf& figure) {
+    AddRule(c, per_foot, rule, description, unit, margin, figure, [limit](const AxisFigures&) { return limit; });
   };
   add("peak_motor_torque", "peak motor torque", "N·m", motor.peak_torque_Nm.value, margins.peak_torque,
       [](const AxisFigures& f) { return f.peak_motor_torque_Nm; });
@@ -276,17 +273,36 @@ Candidate EvaluateCandidate(const std::string& axis, const std::vector<AxisDeman
   add("gear_input_speed", "gearbox input speed", "rpm", stage.max_input_speed_rpm.value, margins.speed,
       [](const AxisFigures& f) { return f.peak_motor_speed_rpm; });
   if (const LinearStage* st = mech.stage) {
-    add_rule("stage_force", "stage action force", "N", margins.peak_torque,
-             [](const AxisFigures& f) { return f.stage_force_N; },
-             [](const AxisFigures& f) { return f.stage_force_limit_N; });
-    add_rule("stage_drive_torque", "stage drive-shaft torque", "N·m", margins.peak_torque,
-             [](const AxisFigures& f) { return f.stage_torque_Nm; },
-             [](const AxisFigures& f) { return f.stage_torque_limit_Nm; });
+    AddRule(c, per_foot, "stage_force", "stage action force", "N", margins.peak_torque,
+            [](const AxisFigures& f) { return f.stage_force_N; },
+            [](const AxisFigures& f) { return f.stage_force_limit_N; });
+    AddRule(c, per_foot, "stage_drive_torque", "stage drive-shaft torque", "N·m", margins.peak_torque,
+            [](const AxisFigures& f) { return f.stage_torque_Nm; },
+            [](const AxisFigures& f) { return f.stage_torque_limit_Nm; });
     add("stage_speed", "stage speed", "m/s", st->max_speed_mps.value, margins.speed,
         [](const AxisFigures& f) { return f.peak_speed_mps; });
     add("stage_accel", "stage acceleration", "m/s^2", st->max_accel_mps2.value, margins.accel,
         [](const AxisFigures& f) { return f.peak_accel_mps2; });
   }
+}
+
+}  // namespace
+
+Candidate EvaluateCandidate(const std::string& axis, const std::vector<AxisDemand>& per_foot, const Motor& motor,
+                            const Gearbox& gearbox, const GearStage& stage, const AxisMechanics& mech,
+                            const Margins& margins) {
+  Candidate c;
+  c.axis = axis;
+  c.motor = motor.id;
+  c.gearbox = gearbox.id;
+  c.gear_ratio = stage.ratio.value;
+  const DrivetrainParams d = MakeDrivetrain(motor, stage, mech);
+  for (const AxisDemand& demand : per_foot) {
+    c.per_foot.push_back(ComputeFigures(demand, d, mech.moving_mass_kg, mech.stage, mech.stroke_m));
+  }
+  c.figures = WorstOverFeet(c.per_foot, per_foot);
+  c.min_margin = kInf;
+  AddRules(c, per_foot, motor, stage, mech, margins);
   c.passes = c.reasons.empty();
   return c;
 }
