@@ -52,28 +52,28 @@ struct SyntheticLogOptions {
   std::uint64_t seed = 1;
 };
 
-inline std::vector<runtime::RigLogRow> MakeSyntheticLog(const SyntheticLogOptions& o) {
+// The random streams of a log, drawn in a fixed order (commands, then measurements, then forces).
+struct SyntheticRandom {
+  std::mt19937_64 rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
+  std::uniform_real_distribution<double> uni{-1.0, 1.0};
+  explicit SyntheticRandom(std::uint64_t seed) : rng(seed) {}
+  double Normal() { return normal(rng); }
+  double Uniform() { return uni(rng); }
+};
+
+// The commands u[axis][row] (axes r_x, r_z, l_x, l_z) and each foot's phase[foot][row] (1 stance, 0 swing).
+inline void MakeSyntheticCommands(const SyntheticLogOptions& o, std::size_t N, SyntheticRandom& rnd,
+                                  std::vector<double> (&u)[4], std::vector<int> (&phase)[2]) {
   const double T = o.dt_s;
-  const std::size_t N = static_cast<std::size_t>(std::llround(o.duration_s / T));
-  const int M = 100;
-  const double h = T / M;
-  const double g = 9.80665;
-  std::mt19937_64 rng(o.seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
   const double Tc = o.stance_s + o.swing_s;
   const double A = (o.swing_travel_m + o.walk_speed_mps * o.swing_s) / o.swing_s;
   const double s_land = 0.92;
-
-  std::vector<runtime::RigLogRow> rows(N);
-  std::vector<double> u[4];
   for (auto& c : u) c.assign(N, 0.0);
-  std::vector<int> phase[2];
   for (auto& p : phase) p.assign(N, 1);
   double step_scale[2] = {1.0, 1.0};
   int step_index[2] = {-1, -1};
   double walk[4] = {0, 0, 0, 0};
-  // Commands.
   for (std::size_t k = 0; k < N; ++k) {
     const double t = static_cast<double>(k) * T;
     const bool standing = t >= o.stand_from_s && t < o.stand_to_s;
@@ -86,12 +86,12 @@ inline std::vector<runtime::RigLogRow> MakeSyntheticLog(const SyntheticLogOption
       if (!standing && tc >= o.stance_s && s < s_land) {
         if (idx != step_index[foot]) {
           step_index[foot] = idx;
-          step_scale[foot] = 1.0 + 0.1 * uni(rng);
+          step_scale[foot] = 1.0 + 0.1 * rnd.Uniform();
           walk[2 * foot] = walk[2 * foot + 1] = 0;
         }
         ph = 0;
-        walk[2 * foot] += o.swing_random_walk_mps * normal(rng);
-        walk[2 * foot + 1] += o.swing_random_walk_mps * normal(rng);
+        walk[2 * foot] += o.swing_random_walk_mps * rnd.Normal();
+        walk[2 * foot + 1] += o.swing_random_walk_mps * rnd.Normal();
         tx = -o.walk_speed_mps + A * step_scale[foot] * (1.0 - std::cos(2 * M_PI * s)) + walk[2 * foot];
         tz = step_scale[foot] * (o.clearance_m * M_PI / o.swing_s) * std::sin(2 * M_PI * s) + walk[2 * foot + 1];
       }
@@ -107,32 +107,50 @@ inline std::vector<runtime::RigLogRow> MakeSyntheticLog(const SyntheticLogOption
       }
     }
   }
-  // True plant and measurement.
-  std::vector<double> y[4];
-  for (int i = 0; i < 4; ++i) {
-    y[i].assign(N, 0.0);
-    const TruePlant& p = o.plant[i];
-    double v = p.gain * u[i][0];
-    for (std::size_t k = 0; k < N; ++k) {
-      const double t = static_cast<double>(k) * T;
-      double meas = v + o.noise_mps * normal(rng);
-      if (o.quantisation_mps > 0) meas = o.quantisation_mps * std::round(meas / o.quantisation_mps);
-      y[i][k] = meas;
-      const bool fault = t >= o.fault_from_s && t < o.fault_to_s;
-      for (int j = 0; j < M; ++j) {
-        const double tm = t + (j + 0.5) * h;
-        if (fault) {
-          const double dv = 5.0 * h;
-          v = std::fabs(v) <= dv ? 0.0 : v - std::copysign(dv, v);
-          continue;
-        }
-        const long src = static_cast<long>(std::floor((tm - p.delay_s) / T));
-        const double uin = u[i][static_cast<std::size_t>(std::clamp(src, 0L, static_cast<long>(k)))];
-        v = p.gain * uin + (v - p.gain * uin) * std::exp(-h / p.tau_s);
+}
+
+// The true plant of one axis driven by u, and its measurement per row (noise, quantisation, the fault window).
+inline std::vector<double> MeasureSyntheticAxis(const SyntheticLogOptions& o, const TruePlant& p,
+                                                const std::vector<double>& u, SyntheticRandom& rnd) {
+  const double T = o.dt_s;
+  const int M = 100;
+  const double h = T / M;
+  const std::size_t N = u.size();
+  std::vector<double> y(N, 0.0);
+  double v = p.gain * u[0];
+  for (std::size_t k = 0; k < N; ++k) {
+    const double t = static_cast<double>(k) * T;
+    double meas = v + o.noise_mps * rnd.Normal();
+    if (o.quantisation_mps > 0) meas = o.quantisation_mps * std::round(meas / o.quantisation_mps);
+    y[k] = meas;
+    const bool fault = t >= o.fault_from_s && t < o.fault_to_s;
+    for (int j = 0; j < M; ++j) {
+      const double tm = t + (j + 0.5) * h;
+      if (fault) {
+        const double dv = 5.0 * h;
+        v = std::fabs(v) <= dv ? 0.0 : v - std::copysign(dv, v);
+        continue;
       }
+      const long src = static_cast<long>(std::floor((tm - p.delay_s) / T));
+      const double uin = u[static_cast<std::size_t>(std::clamp(src, 0L, static_cast<long>(k)))];
+      v = p.gain * uin + (v - p.gain * uin) * std::exp(-h / p.tau_s);
     }
   }
+  return y;
+}
+
+inline std::vector<runtime::RigLogRow> MakeSyntheticLog(const SyntheticLogOptions& o) {
+  const double T = o.dt_s;
+  const std::size_t N = static_cast<std::size_t>(std::llround(o.duration_s / T));
+  const double g = 9.80665;
+  SyntheticRandom rnd(o.seed);
+  std::vector<double> u[4];
+  std::vector<int> phase[2];
+  MakeSyntheticCommands(o, N, rnd, u, phase);
+  std::vector<double> y[4];
+  for (int i = 0; i < 4; ++i) y[i] = N > 0 ? MeasureSyntheticAxis(o, o.plant[i], u[i], rnd) : std::vector<double>{};
   // Rows: positions integrated, forces from the phase (stance: a share of the weight).
+  std::vector<runtime::RigLogRow> rows(N);
   double x[4] = {0, 0.1, 0, 0.1};
   double sway = 0;
   const double sway_a = std::exp(-T / 0.2);
@@ -140,7 +158,7 @@ inline std::vector<runtime::RigLogRow> MakeSyntheticLog(const SyntheticLogOption
     const double t = static_cast<double>(k) * T;
     runtime::RigLogRow& r = rows[k];
     r.t_s = t;
-    sway = sway_a * sway + std::sqrt(1 - sway_a * sway_a) * o.sway_N * normal(rng);
+    sway = sway_a * sway + std::sqrt(1 - sway_a * sway_a) * o.sway_N * rnd.Normal();
     const bool standing = t >= o.stand_from_s && t < o.stand_to_s;
     const double W = o.user_mass_kg * g;
     runtime::RigLogFoot* f[2] = {&r.r, &r.l};
@@ -156,7 +174,7 @@ inline std::vector<runtime::RigLogRow> MakeSyntheticLog(const SyntheticLogOption
       ft.z_m = x[2 * foot + 1];
       const bool both = phase[0][k] == 1 && phase[1][k] == 1;
       const double share = standing ? (foot == 0 ? share_r : 1 - share_r) : (both ? 0.5 : 1.0);
-      ft.fz_N = ft.phase == 1 ? -share * W + share * sway : -5.0 + 2.0 * normal(rng);
+      ft.fz_N = ft.phase == 1 ? -share * W + share * sway : -5.0 + 2.0 * rnd.Normal();
       ft.fx_N = ft.phase == 1 ? 0.05 * ft.fz_N * std::sin(2 * M_PI * t) : 10.0 * std::sin(2 * M_PI * 2 * t);
       x[2 * foot] += ft.vx_mps * T;
       x[2 * foot + 1] += ft.vz_mps * T;
