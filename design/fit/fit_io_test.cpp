@@ -178,6 +178,26 @@ void ExpectInputError(F&& f, std::initializer_list<std::string> needles) {
   }
 }
 
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string c;
+  for (char ch : line + ",") {
+    if (ch == ',') {
+      cells.push_back(c);
+      c.clear();
+    } else {
+      c += ch;
+    }
+  }
+  return cells;
+}
+
+std::string JoinCsv(const std::vector<std::string>& cells) {
+  std::string joined;
+  for (std::size_t k = 0; k < cells.size(); ++k) joined += (k ? "," : "") + cells[k];
+  return joined;
+}
+
 TEST(FitIo, BadInputIsAClearError) {
   const std::string in = FreshDir("bad_in"), out = FreshDir("bad_out");
   testing::SyntheticLogOptions o;
@@ -199,20 +219,9 @@ TEST(FitIo, BadInputIsAClearError) {
   {
     std::vector<std::string> ls;
     for (const std::string& l : lines) {
-      std::vector<std::string> cells;
-      std::string c;
-      for (char ch : l + ",") {
-        if (ch == ',') {
-          cells.push_back(c);
-          c.clear();
-        } else {
-          c += ch;
-        }
-      }
-      std::string joined;
-      for (std::size_t i = 0; i < cells.size(); ++i)
-        if (i != 8) joined += (joined.empty() ? "" : ",") + cells[i];  // column 8 = r_vx_cmd_mps
-      ls.push_back(joined);
+      std::vector<std::string> cells = SplitCsv(l);
+      cells.erase(cells.begin() + 8);  // column 8 = r_vx_cmd_mps
+      ls.push_back(JoinCsv(cells));
     }
     const std::string path = write("missing.csv", ls);
     ExpectInputError([&] { FitPlantFromLog(path, ParseAxes("r_x"), out); }, {path, "r_vx_cmd_mps"});
@@ -231,20 +240,9 @@ TEST(FitIo, BadInputIsAClearError) {
   {
     std::vector<std::string> ls = lines;
     for (std::size_t i = 300; i < 320; ++i) {
-      std::vector<std::string> cells;
-      std::string c;
-      for (char ch : ls[i] + ",") {
-        if (ch == ',') {
-          cells.push_back(c);
-          c.clear();
-        } else {
-          c += ch;
-        }
-      }
+      std::vector<std::string> cells = SplitCsv(ls[i]);
       cells[6] = "nan";  // r_vx_mps
-      std::string joined;
-      for (std::size_t k = 0; k < cells.size(); ++k) joined += (k ? "," : "") + cells[k];
-      ls[i] = joined;
+      ls[i] = JoinCsv(cells);
     }
     const std::string path = write("nanrun.csv", ls);
     ExpectInputError([&] { FitPlantFromLog(path, ParseAxes("r_x"), out); }, {path, "r_vx_mps", "NaN"});
