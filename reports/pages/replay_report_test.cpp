@@ -21,53 +21,22 @@ namespace {
 namespace fs = std::filesystem;
 namespace rp = forcebot::reports;
 
-class ReplayReportTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
+// The replay job of this suite: subject01 at 0.4 m/s (time scale 2.8), 3 s of loop.
+struct ReplayReportJob {
+  static constexpr const char* kName = "replay";
+  static replay::ReplayResult Run(const std::string& out_dir) {
     replay::ReplayOptions o;
     o.trial.markers_path = std::string(FORCEBOT_SOURCE_DIR) + "/data/mocap/opensim_gait2392_subject01/subject01_walk1.trc";
     o.trial.grf_path = std::string(FORCEBOT_SOURCE_DIR) + "/data/mocap/opensim_gait2392_subject01/subject01_walk1_grf.mot";
     o.profile_path = std::string(FORCEBOT_SOURCE_DIR) + "/data/rig/forcebot.yaml";
     o.time_scale = 2.8;
     o.duration_s = 3.0;
-    dir_ = new std::string((fs::temp_directory_path() / ("forcebot_replay_report_" + std::to_string(::getpid()))).string());
-    o.out_dir = *dir_;
-    // A failure here fails every test (SetUp below), instead of gtest skipping them.
-    try {
-      result_ = new replay::ReplayResult(replay::RunReplay(o));
-      ReportOptions ro;
-      ro.on_step = [] { ++steps_; };
-      report_ = new RunReport(BuildReplayReport(*result_, ro));
-      written_ = new std::vector<std::string>(WriteReportFiles(*report_, *dir_));
-    } catch (const std::exception& e) {
-      setup_error_ = new std::string(e.what());
-    }
+    o.out_dir = out_dir;
+    return replay::RunReplay(o);
   }
-  void SetUp() override {
-    if (setup_error_) FAIL() << "setting up (replay, report): " << *setup_error_;
-  }
-  static void TearDownTestSuite() {
-    std::error_code ec;
-    fs::remove_all(*dir_, ec);
-    delete written_;
-    delete report_;
-    delete result_;
-    delete dir_;
-    delete setup_error_;
-  }
-  static std::string* dir_;
-  static replay::ReplayResult* result_;
-  static RunReport* report_;
-  static std::vector<std::string>* written_;
-  static std::size_t steps_;
-  static std::string* setup_error_;
+  static RunReport Build(const replay::ReplayResult& r, const ReportOptions& ro) { return BuildReplayReport(r, ro); }
 };
-std::string* ReplayReportTest::dir_ = nullptr;
-replay::ReplayResult* ReplayReportTest::result_ = nullptr;
-RunReport* ReplayReportTest::report_ = nullptr;
-std::vector<std::string>* ReplayReportTest::written_ = nullptr;
-std::size_t ReplayReportTest::steps_ = 0;
-std::string* ReplayReportTest::setup_error_ = nullptr;
+class ReplayReportTest : public testing::JobReportSuite<ReplayReportJob> {};
 
 TEST_F(ReplayReportTest, WritesThePageTheMarkdownAndEveryImage) {
   ASSERT_GE(written_->size(), 2u);

@@ -18,52 +18,21 @@ namespace {
 namespace fs = std::filesystem;
 namespace rp = forcebot::reports;
 
-class SizingReportTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
+// The sizing job of this suite: subject01, the shipped profile and catalog.
+struct SizingReportJob {
+  static constexpr const char* kName = "sizing";
+  static sizing::SizeResult Run(const std::string& out_dir) {
     sizing::SizeOptions o;
     o.trial.markers_path = std::string(FORCEBOT_SOURCE_DIR) + "/data/mocap/opensim_gait2392_subject01/subject01_walk1.trc";
     o.trial.grf_path = std::string(FORCEBOT_SOURCE_DIR) + "/data/mocap/opensim_gait2392_subject01/subject01_walk1_grf.mot";
     o.profile_path = std::string(FORCEBOT_SOURCE_DIR) + "/data/rig/forcebot.yaml";
     o.catalog_dir = std::string(FORCEBOT_SOURCE_DIR) + "/data/catalog";
-    dir_ = new std::string((fs::temp_directory_path() / ("forcebot_sizing_report_" + std::to_string(::getpid()))).string());
-    o.out_dir = *dir_;
-    // A failure here fails every test (SetUp below), instead of gtest skipping them.
-    try {
-      result_ = new sizing::SizeResult(sizing::RunSizing(o));
-      ReportOptions ro;
-      ro.on_step = [] { ++steps_; };
-      report_ = new RunReport(BuildSizingReport(*result_, ro));
-      written_ = new std::vector<std::string>(WriteReportFiles(*report_, *dir_));
-    } catch (const std::exception& e) {
-      setup_error_ = new std::string(e.what());
-    }
+    o.out_dir = out_dir;
+    return sizing::RunSizing(o);
   }
-  void SetUp() override {
-    if (setup_error_) FAIL() << "setting up (sizing, report): " << *setup_error_;
-  }
-  static void TearDownTestSuite() {
-    std::error_code ec;
-    fs::remove_all(*dir_, ec);
-    delete written_;
-    delete report_;
-    delete result_;
-    delete dir_;
-    delete setup_error_;
-  }
-  static std::string* dir_;
-  static sizing::SizeResult* result_;
-  static RunReport* report_;
-  static std::vector<std::string>* written_;
-  static std::size_t steps_;
-  static std::string* setup_error_;
+  static RunReport Build(const sizing::SizeResult& r, const ReportOptions& ro) { return BuildSizingReport(r, ro); }
 };
-std::string* SizingReportTest::dir_ = nullptr;
-sizing::SizeResult* SizingReportTest::result_ = nullptr;
-RunReport* SizingReportTest::report_ = nullptr;
-std::vector<std::string>* SizingReportTest::written_ = nullptr;
-std::size_t SizingReportTest::steps_ = 0;
-std::string* SizingReportTest::setup_error_ = nullptr;
+class SizingReportTest : public testing::JobReportSuite<SizingReportJob> {};
 
 TEST_F(SizingReportTest, WritesThePageTheMarkdownAndEveryImage) {
   ASSERT_GE(written_->size(), 2u);
