@@ -2,10 +2,8 @@
 #include "design/mocap/mot.hpp"
 
 #include <cmath>
-#include <fstream>
 
 #include "control/common/input_error.hpp"
-#include "control/common/input_file.hpp"
 #include "design/mocap/text.hpp"
 
 namespace forcebot::mocap {
@@ -142,14 +140,9 @@ void ReadMotRow(const std::string& path, const std::string& line, int line_no, i
 }  // namespace
 
 MotData ReadMot(const std::string& path) {
-  CheckInputFile(path, "a force file (.mot/.sto)");
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open force file (.mot/.sto)");
+  const std::vector<std::string> lines = text::ReadLines(path, "force file (.mot/.sto)");
   MotData d;
   d.path = path;
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  if (!lines.empty()) text::StripByteOrderMark(lines.front());
 
   std::size_t i = 0;
   const MotHeader h = ReadMotHeader(path, lines, i, d);

@@ -5,7 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <limits>
+
+#include "control/common/input_error.hpp"
+#include "control/common/input_file.hpp"
 
 namespace forcebot::mocap::text {
 
@@ -71,6 +75,16 @@ bool IsBlank(std::string_view s) { return Trim(s).empty(); }
 
 void StripByteOrderMark(std::string& first_line) {
   if (first_line.compare(0, 3, "\xEF\xBB\xBF") == 0) first_line.erase(0, 3);
+}
+
+std::vector<std::string> ReadLines(const std::string& path, const std::string& what) {
+  CheckInputFile(path, "a " + what);
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open " + what);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  if (!lines.empty()) StripByteOrderMark(lines.front());
+  return lines;
 }
 
 std::string Count(double v) {

@@ -29,6 +29,10 @@ bool IsBlank(std::string_view s);
 // Removes a UTF-8 byte-order mark (EF BB BF) at the start of the line, if any.
 void StripByteOrderMark(std::string& first_line);
 
+// Every line of a text file, the byte-order mark stripped. Throws forcebot::InputError naming the file when it is
+// not a readable regular file; what: "marker file (.trc)".
+std::vector<std::string> ReadLines(const std::string& path, const std::string& what);
+
 // A bound or a magnitude for a message, short ("1e+08", "1109", "0.5").
 std::string Count(double v);
 

@@ -2,11 +2,9 @@
 #include "design/mocap/trc.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "control/common/input_error.hpp"
-#include "control/common/input_file.hpp"
 #include "design/mocap/text.hpp"
 
 namespace forcebot::mocap {
@@ -183,15 +181,9 @@ void ReadDataRow(const std::string& path, const std::string& l, int line_no, Trc
 }  // namespace
 
 TrcData ReadTrc(const std::string& path) {
-  CheckInputFile(path, "a marker file (.trc)");
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open marker file (.trc)");
+  const std::vector<std::string> lines = text::ReadLines(path, "marker file (.trc)");
   TrcData d;
   d.path = path;
-
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  if (!lines.empty()) text::StripByteOrderMark(lines.front());
   // Header: non-blank lines 1-5 (PathFileType; keys; values; names; X1 Y1 Z1 ...).
   std::size_t i = 0;
   auto next_nonblank = [&](const char* what) -> std::size_t {
