@@ -1,5 +1,6 @@
 // Tests of the bus layout parser and the bus-load plan, with the hand count of the default layout.
 #include "control/can/bus_plan.hpp"
+#include "control/can/can_json.hpp"
 
 #include <gtest/gtest.h>
 
@@ -171,7 +172,7 @@ TEST(BusLayoutParse, CollidingIdsAndDuplicateAxesAreRefused) {
   EXPECT_NE(problems[0].find("0x10 used by both estop and right_ft"), std::string::npos) << problems[0];
 
   L = LoadBusLayout(kDefault);
-  L.buses[1].drives[0].axis = AxisId::kZ;
+  L.buses[1].drives[0].axis = Axis::kZ;
   L.buses[1].drives[0].foot = Foot::kLeft;  // left_x now claims left z too
   problems = ValidateBusLayout(L);
   ASSERT_EQ(problems.size(), 1u);

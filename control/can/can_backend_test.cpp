@@ -17,6 +17,7 @@
 #include <new>
 
 #include "control/can/bus_plan.hpp"
+#include "control/can/can_json.hpp"
 #include "control/can/can_session.hpp"
 #include "control/can/sim_can_devices.hpp"
 #include "control/common/input_error.hpp"
@@ -82,8 +83,8 @@ struct World {
     // The platforms start where the rig is parked: X mid-travel, Z on the virtual ground.
     const double ground = Profile().workspace.ground_z_m;
     for (Foot f : {Foot::kRight, Foot::kLeft}) {
-      const DriveLayout& dz = FindDrive(f, AxisId::kZ);
-      sim.Drive(f, AxisId::kZ).SetPositionCounts(
+      const DriveLayout& dz = FindDrive(f, Axis::kZ);
+      sim.Drive(f, Axis::kZ).SetPositionCounts(
           (ground - dz.position_offset_m) / dz.direction / MetresPerCount(Profile().z.drivetrain));
     }
     options = BackendOptionsFromProfile(Profile(), dry_run);
@@ -93,7 +94,7 @@ struct World {
   static double MetresPerCount(const profile::Drivetrain& d) {
     return d.travel_per_rev_m / (d.gear_ratio * d.encoder_counts_per_rev);  // independent of DriveUnits
   }
-  const DriveLayout& FindDrive(Foot f, AxisId a) const {
+  const DriveLayout& FindDrive(Foot f, Axis a) const {
     for (const auto& b : layout.buses) {
       for (const auto& d : b.drives) {
         if (d.foot == f && d.axis == a) return d;
@@ -137,7 +138,7 @@ struct World {
       if (ever_enabled && Disabled(d->State()) && !allow_disable) disabled_while_running = true;
     }
   }
-  cia402::SimDrive& d(Foot f, AxisId a) { return sim.Drive(f, a); }
+  cia402::SimDrive& d(Foot f, Axis a) { return sim.Drive(f, a); }
 
   BusLayout layout;
   SimCanDevices sim;
@@ -265,22 +266,33 @@ TEST(CanBackend, FullStartupReportsEveryNodeTaresAndEnables) {
     EXPECT_EQ(d->State(), DriveState::kOperationEnabled);
     EXPECT_EQ(d->Mode(), cia402::kModeCyclicSyncVelocity);
   }
-  const nlohmann::json rep = w.backend->Report();
-  ASSERT_EQ(rep["nodes"].size(), 6u);
-  const std::string nodes = rep["nodes"].dump();
+  const CanReport rep = w.backend->Report();
+  ASSERT_EQ(rep.nodes.size(), 6u);
+  std::string nodes;
+  for (const std::string& n : rep.nodes) nodes += n + "\n";
   for (const char* s : {"right_x node 1: serial 1001", "right_z node 2: serial 1002", "left_x node 3: serial 1003",
                         "left_z node 4: serial 1004", "serial 'FT-R-001'", "serial 'FT-L-002'"}) {
     EXPECT_NE(nodes.find(s), std::string::npos) << s << " in " << nodes;
   }
-  ASSERT_EQ(rep["tare"].size(), 2u);
-  for (const auto& t : rep["tare"]) {
-    const double F = std::hypot(t["untared_force_N"][0].get<double>(), t["untared_force_N"][1].get<double>(),
-                                t["untared_force_N"][2].get<double>());
+  ASSERT_EQ(rep.tare.size(), 2u);
+  for (const TareReport& t : rep.tare) {
+    const double F = std::hypot(t.untared.fx_N, t.untared.fy_N, t.untared.fz_N);
     EXPECT_GT(F, 1.0);    // the simulated gauges have a zero offset: the tare removed something
     EXPECT_LT(F, 250.0);  // and it was not a user
   }
-  EXPECT_EQ(rep["phase"], "running");
-  EXPECT_EQ(rep["dry_run"], false);
+  ASSERT_TRUE(rep.phase.has_value());
+  EXPECT_EQ(*rep.phase, RigIoPhase::kRunning);
+  EXPECT_FALSE(rep.dry_run);
+  // The JSON view at the edge carries the same figures under the documented keys.
+  const nlohmann::json j = ToJson(rep);
+  EXPECT_EQ(j["phase"], "running");
+  EXPECT_EQ(j["dry_run"], false);
+  ASSERT_EQ(j["nodes"].size(), 6u);
+  ASSERT_EQ(j["tare"].size(), 2u);
+  EXPECT_EQ(j["tare"][0]["untared_force_N"][2].get<double>(), rep.tare[0].untared.fz_N);
+  ASSERT_EQ(j["startup_steps"].size(), rep.startup_steps.size());
+  EXPECT_EQ(j["startup_steps"].back()["step"], "running");
+  EXPECT_EQ(j["buses"].size(), 2u);
   EXPECT_GT(w.backend->StartupSeconds(), 0.0);
   EXPECT_LT(w.backend->StartupSeconds(), 1.0);
   // The first reading after the start-up: tared, fresh, E-stop fresh, no fault, positions where parked.
@@ -333,10 +345,10 @@ TEST(CanBackend, TenSecondsStandingUserWithTheControllerInTheLoop) {
   // The commands reached the drives in metres: position moved by the command's integral (within the lag),
   // checked against the drives' own encoder counts converted with the profile's numbers.
   for (Foot f : {Foot::kRight, Foot::kLeft}) {
-    const double x_m = w.d(f, AxisId::kX).PositionCounts() * World::MetresPerCount(Profile().x.drivetrain);
+    const double x_m = w.d(f, Axis::kX).PositionCounts() * World::MetresPerCount(Profile().x.drivetrain);
     EXPECT_NEAR(x_m - tr.x0[int(f)], tr.x_cmd_integral[int(f)], 0.004) << FootName(f);
-    EXPECT_EQ(w.d(f, AxisId::kX).State(), DriveState::kOperationEnabled);
-    EXPECT_EQ(w.d(f, AxisId::kZ).State(), DriveState::kOperationEnabled);
+    EXPECT_EQ(w.d(f, Axis::kX).State(), DriveState::kOperationEnabled);
+    EXPECT_EQ(w.d(f, Axis::kZ).State(), DriveState::kOperationEnabled);
   }
   EXPECT_FALSE(w.disabled_while_running);
   EXPECT_EQ(w.backend->Io().Faults().StopCount(), 0) << w.backend->FaultReport();
@@ -372,7 +384,8 @@ TEST(CanBackend, UserStepsOffThenTheShutdownDisablesInOrder) {
     EXPECT_EQ(d->State(), DriveState::kSwitchOnDisabled);
     EXPECT_NEAR(d->VelocityCountsPerS(), 0.0, 1.0);
   }
-  EXPECT_EQ(w.backend->Report()["stop_outcome"], "disabled");
+  EXPECT_EQ(w.backend->Report().stop_outcome, StopOutcome::kDisabled);
+  EXPECT_EQ(ToJson(w.backend->Report())["stop_outcome"], "disabled");
 }
 
 TEST(CanBackend, SignalStopIsTheSupervisorsSafeStop) {
@@ -402,7 +415,8 @@ struct FaultCase {
   const char* name;
   std::function<void(World&)> inject;
   std::vector<FaultCode> supervisor;  // acceptable first faults of the supervisor
-  const char* reason;                 // in the backend's fault report (the device layer named it)
+  const char* reason;                 // in the backend's fault report (the device layer named it); nullptr: the
+                                      // supervisor judged the readings themselves, the I/O recorded no stop fault
   const char* also = nullptr;         // and this in its fault report
   const char* cause = nullptr;        // in the supervisor's named cause (nullptr: the reason; an I/O fault's cause
                                       // is the backend's description of it)
@@ -432,6 +446,7 @@ void RunFaultCase(const FaultCase& fc) {
   EXPECT_TRUE(known) << "supervisor fault " << control::FaultName(tr.fault);
   EXPECT_EQ(tr.stop_cause, control::StopCause::kFault);
   const char* cause = fc.cause ? fc.cause : fc.reason;
+  ASSERT_NE(cause, nullptr);
   EXPECT_NE(tr.cause_name.find(cause), std::string::npos) << "want '" << cause << "' in '" << tr.cause_name << "'";
   EXPECT_GE(tr.stopping_t_s, tr.fault_t_s);
   EXPECT_GT(tr.held_t_s, tr.stopping_t_s);
@@ -441,9 +456,13 @@ void RunFaultCase(const FaultCase& fc) {
   EXPECT_EQ(tr.max_cmd_after_held_mps, 0.0);
   EXPECT_LT(tr.max_z_drift_held_m, 0.01) << "Z held";
   EXPECT_FALSE(w.disabled_while_running) << "a drive was disabled under load";
-  // The reason, named by the backend.
+  // The reason, named by the backend (or, for what the supervisor judges from the readings, no I/O stop fault).
   const std::string report = w.backend->FaultReport();
-  EXPECT_NE(report.find(fc.reason), std::string::npos) << "want '" << fc.reason << "' in:\n" << report;
+  if (fc.reason) {
+    EXPECT_NE(report.find(fc.reason), std::string::npos) << "want '" << fc.reason << "' in:\n" << report;
+  } else {
+    EXPECT_EQ(report, "") << "the I/O layer judged what the supervisor judges";
+  }
   if (fc.also) {
     EXPECT_NE(report.find(fc.also), std::string::npos) << "want '" << fc.also << "' in:\n" << report;
   }
@@ -451,14 +470,14 @@ void RunFaultCase(const FaultCase& fc) {
 }
 
 TEST(CanBackendFault, EmcyDuringRun) {
-  RunFaultCase({"emcy", [](World& w) { w.d(Foot::kRight, AxisId::kX).InjectFault(0x8611, 0x21); },
+  RunFaultCase({"emcy", [](World& w) { w.d(Foot::kRight, Axis::kX).InjectFault(0x8611, 0x21); },
                 {FaultCode::kDriveFault}, "right_x: emcy 0x8611 following_error", nullptr, "drive_fault"});
   // (the statusword's Fault comes a frame before the EMCY: the supervisor judges the drive's Fault state first;
   // the fault report names the EMCY)
 }
 
 TEST(CanBackendFault, HeartbeatLost) {
-  RunFaultCase({"heartbeat lost", [](World& w) { w.d(Foot::kLeft, AxisId::kZ).SetHeartbeatEnabled(false); },
+  RunFaultCase({"heartbeat lost", [](World& w) { w.d(Foot::kLeft, Axis::kZ).SetHeartbeatEnabled(false); },
                 {FaultCode::kIoFault}, "left_z: heartbeat_lost"});
 }
 
@@ -553,7 +572,7 @@ TEST(CanBackendFault, AtiRepliesOutOfOrder) {
 
 TEST(CanBackendFault, AtiSilent) {
   RunFaultCase({"ati silent", [](World& w) { w.sim.Ati(Foot::kLeft).SetSilent(true); },
-                {FaultCode::kSensorStale}, "left_ft: ati_timeout", nullptr, "sensor_stale"});
+                {FaultCode::kSensorStale}, nullptr, nullptr, "sensor_stale"});
 }
 
 TEST(CanBackendFault, DriveTpdoDropped) {
@@ -561,7 +580,7 @@ TEST(CanBackendFault, DriveTpdoDropped) {
                 [](World& w) {
                   FrameFault drop;
                   drop.kind = FrameFault::Kind::kDrop;
-                  drop.id = canopen::TpdoId(1, w.FindDrive(Foot::kRight, AxisId::kZ).node_id);
+                  drop.id = canopen::TpdoId(1, w.FindDrive(Foot::kRight, Axis::kZ).node_id);
                   w.sim.Bus(0).AddFault(drop);
                 },
                 {FaultCode::kIoFault}, "right_z: pdo_timeout"});
@@ -580,17 +599,28 @@ TEST(CanBackendFault, BusOffForGood) {
 
 TEST(CanBackendFault, EstopPressed) {
   RunFaultCase({"estop pressed", [](World& w) { w.sim.Estop()->SetPressed(true); },
-                {FaultCode::kEstopPressed}, "estop: estop_pressed", nullptr, "estop_pressed"});
+                {FaultCode::kEstopPressed}, nullptr, nullptr, "estop_pressed"});
 }
 
 TEST(CanBackendFault, EstopHeartbeatLost) {
   RunFaultCase({"estop silent", [](World& w) { w.sim.Estop()->SetSilent(true); },
-                {FaultCode::kEstopHeartbeatLost}, "estop: estop_heartbeat_lost", nullptr, "estop_heartbeat_lost"});
+                {FaultCode::kEstopHeartbeatLost}, nullptr, nullptr, "estop_heartbeat_lost"});
 }
 
 TEST(CanBackendFault, LimitSwitch) {
-  RunFaultCase({"limit switch", [](World& w) { w.d(Foot::kRight, AxisId::kZ).SetDigitalInputs(cia402::kDiNegativeLimit); },
-                {FaultCode::kLimitSwitch}, "right_z: limit_switch", nullptr, "limit_switch"});
+  RunFaultCase({"limit switch", [](World& w) { w.d(Foot::kRight, Axis::kZ).SetDigitalInputs(cia402::kDiNegativeLimit); },
+                {FaultCode::kLimitSwitch}, nullptr, nullptr, "limit_switch"});
+}
+
+TEST(CanBackendFault, ForceOutOfRange) {
+  // Beyond the profile's safety.sensor_max_force_N in rig z: the sensor reports it as read, the supervisor stops.
+  RunFaultCase({"force out of range",
+                [](World& w) {
+                  w.drive_wrench = false;  // the right platform now reads a load beyond the range, as read
+                  const double w_rig[6] = {0, 0, -1.25 * Profile().safety.sensor_max_force_N, 0, 0, 0};
+                  w.SetRigWrench(Foot::kRight, w_rig);
+                },
+                {FaultCode::kSensorOutOfRange}, nullptr, nullptr, "sensor_out_of_range"});
 }
 
 // ---- start-up failures: Start() false with the reason, nothing ever enabled ----
@@ -608,13 +638,13 @@ void ExpectStartFails(World& w, const char* want) {
 
 TEST(CanBackendStart, NodeMissing) {
   World w;
-  w.d(Foot::kLeft, AxisId::kX).SetSilent(true);
+  w.d(Foot::kLeft, Axis::kX).SetSilent(true);
   ExpectStartFails(w, "left_x: node_missing");
 }
 
 TEST(CanBackendStart, SdoAbort) {
   World w;
-  w.d(Foot::kRight, AxisId::kZ).InjectSdoAbort(0x1A00, 0, canopen::abort::kPdoLength);
+  w.d(Foot::kRight, Axis::kZ).InjectSdoAbort(0x1A00, 0, canopen::abort::kPdoLength);
   ExpectStartFails(w, "right_z: sdo_abort 0x06040042 pdo_length_exceeded (0x1A00:00)");
 }
 
@@ -693,7 +723,7 @@ TEST(CanBackend, DryRunNeverEnables) {
     EXPECT_EQ(d->State(), DriveState::kSwitchOnDisabled);
     EXPECT_EQ(d->VelocityCountsPerS(), 0.0);
   }
-  EXPECT_EQ(w.backend->Report()["dry_run"], true);
+  EXPECT_TRUE(w.backend->Report().dry_run);
 }
 
 // ---- the mappings: units, direction, offset, limit switches, sensor axes ----
@@ -709,11 +739,11 @@ TEST(CanBackend, DirectionOffsetLimitsAndSensorAxesMapToTheRigFrame) {
   la.rig_sign[0] = 1, la.rig_sign[1] = -1, la.rig_sign[2] = 1;
   World w(false, L);
   w.drive_wrench = false;
-  w.d(Foot::kLeft, AxisId::kX).SetPositionCounts(0.1 / World::MetresPerCount(Profile().x.drivetrain));
+  w.d(Foot::kLeft, Axis::kX).SetPositionCounts(0.1 / World::MetresPerCount(Profile().x.drivetrain));
   ASSERT_TRUE(w.Start()) << w.error;
   // A wrench on the sensor, in its own axes: rig x = sensor y, rig y = -sensor x.
   w.sim.Ati(Foot::kLeft).SetWrench(ati::Wrench{30.0, -12.0, -400.0, 1.5, -2.5, 0.75});
-  w.d(Foot::kLeft, AxisId::kX).SetDigitalInputs(cia402::kDiNegativeLimit);
+  w.d(Foot::kLeft, Axis::kX).SetDigitalInputs(cia402::kDiNegativeLimit);
   runtime::RigReadings r;
   runtime::RigCommands c;
   c.axis[control::AxisIndex(control::kLeft, control::kAxisX)] = {0.1, true};
@@ -731,9 +761,9 @@ TEST(CanBackend, DirectionOffsetLimitsAndSensorAxesMapToTheRigFrame) {
   EXPECT_NEAR(F.tz_Nm, 0.75, QuantBound(cal, 5));
   // direction -1: +0.1 m/s in the rig is -0.1 m/s at the drive; x_rig = -x_drive + 0.25.
   const double mpc = World::MetresPerCount(Profile().x.drivetrain);
-  EXPECT_NEAR(w.d(Foot::kLeft, AxisId::kX).TargetVelocityCountsPerS() * mpc, -0.1, 1e-6);
+  EXPECT_NEAR(w.d(Foot::kLeft, Axis::kX).TargetVelocityCountsPerS() * mpc, -0.1, 1e-6);
   // (the reading is one SYNC older than the simulated encoder now: 0.1 mm at 0.1 m/s)
-  EXPECT_NEAR(r.foot[1].x.position_m, -w.d(Foot::kLeft, AxisId::kX).PositionCounts() * mpc + 0.25, 2e-4);
+  EXPECT_NEAR(r.foot[1].x.position_m, -w.d(Foot::kLeft, Axis::kX).PositionCounts() * mpc + 0.25, 2e-4);
   EXPECT_NEAR(r.foot[1].x.velocity_mps, 0.1, 0.03);  // following through the drive's 5 ms lag
   // ... and its negative limit switch is the rig's upper one.
   EXPECT_TRUE(r.foot[1].x.limit_max);
