@@ -4,6 +4,8 @@ forcebot_test(size_e2e_test SOURCES size_e2e_test.cpp LIBS forcebot_size_run for
 target_compile_definitions(size_e2e_test PRIVATE FORCEBOT_CLI="$<TARGET_FILE:forcebot>")
 add_dependencies(size_e2e_test forcebot)
 forcebot_test(replay_e2e_test SOURCES replay_e2e_test.cpp LIBS forcebot_replay forcebot_profile nlohmann_json::nlohmann_json)
+# A user who stops walking (issue 12): the belt to rest within the stop deceleration, both speed modes.
+forcebot_test(user_stop_e2e_test SOURCES user_stop_e2e_test.cpp LIBS forcebot_replay forcebot_profile)
 forcebot_test(safety_e2e_test SOURCES safety_e2e_test.cpp LIBS forcebot_runtime forcebot_sim forcebot_mocap forcebot_profile)
 forcebot_test(fit_e2e_test SOURCES fit_e2e_test.cpp LIBS forcebot_profile nlohmann_json::nlohmann_json)
 target_compile_definitions(fit_e2e_test PRIVATE FORCEBOT_CLI="$<TARGET_FILE:forcebot>")

@@ -322,9 +322,12 @@ TEST(CanBackend, TenSecondsStandingUserWithTheControllerInTheLoop) {
   // The standing user's weight share, in rig axes, within the quantisation of the Fz channel.
   const ati::Calibration& cal = w.sim.Ati(Foot::kRight).Config().cal;
   EXPECT_LE(tr.max_fz_err_N, QuantBound(cal, 2) + 1e-6);
-  // Stance: the belt slid both platforms back at the walking speed until the rear soft limit braked it.
+  // Stance: the belt slid both platforms back at the walking speed until the user-stop law saw a double stance
+  // past its threshold (a user who stands has stopped: speed_estimator.hpp) and braked it to rest at its limit.
   const auto& lim = Profile().x.limits;
-  EXPECT_LT(tr.min_x_m, -0.3);
+  const control::SpeedEstimatorParams& sp = w.controller->params().speed;
+  const double v = sp.fixed_speed_mps;
+  EXPECT_NEAR(tr.max_x_m - tr.min_x_m, v * sp.stop.min_double_stance_s + v * v / (2 * sp.stop.belt_accel_mps2), 0.01);
   EXPECT_GE(tr.min_x_m, lim.min_m + lim.soft_margin_m - 0.005);
   EXPECT_LE(tr.max_x_m, lim.max_m - lim.soft_margin_m);
   // Z stayed on the ground under the load.

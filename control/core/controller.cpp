@@ -111,12 +111,14 @@ ControllerOutput Step(const ControllerParams& p, ControllerState& s, const Contr
     const std::size_t k = static_cast<std::size_t>(i);
     spin.force_x_N[k] = m[k].force_x_N;
     spin.stance[k] = gait.foot[k].phase == Phase::kStance;
+    spin.toe_off = spin.toe_off || gait.foot[k].toe_off;
   }
   spin.heel_strike = any_strike;
   spin.feet_mid_x_m = 0.5 * (slope_in.x_fore_m + slope_in.x_rear_m);
   spin.enabled = active;
   const SpeedEstimatorOutput speed = Step(p.speed, s.speed, spin, dt_s);
   out.standing = speed.standing;
+  out.user_stopped = speed.user_stopped;
   const double walk_speed_mps = LimitWalkSpeed(p.supervisor, speed.walk_speed_mps);
   // One belt for every stance foot, braked by the stance foot nearest the rear soft limit, so feet sharing the
   // weight never slide apart:  v_b = max(-v_walk, max_{stance i} -sqrt(2 a_b (x_i - x_min)))
@@ -296,6 +298,7 @@ ControllerParams ParamsFromProfile(const profile::RigProfile& prof) {
   p.speed.force_deadband_N = prof.walking.speed_bias_deadband_N;
   p.speed.leak_per_s = prof.walking.speed_leak_per_s;
   p.speed.x_reference_m = prof.workspace.x_center_m;
+  p.speed.stop.belt_accel_mps2 = safety.stop_decel_mps2;  // a user who stops: the belt within the stop deceleration
 
   // Supervisor.
   SupervisorParams& sp = p.supervisor;

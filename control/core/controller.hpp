@@ -87,6 +87,7 @@ struct ControllerOutput {
   double travel_x_m = 0.0;       // user's travel, > 0 forward
   double travel_z_m = 0.0;       // > 0 climbing
   bool standing = false;         // the speed estimator sees a user standing still
+  bool user_stopped = false;     // the user stopped walking (speed_estimator.hpp): the belt brakes to rest, holds
   FaultCode fault = FaultCode::kNone;
   StopCause stop_cause = StopCause::kNone;  // why the rig is stopping / held
   const char* cause_name = "";              // a device fault's named cause (static)

@@ -70,6 +70,7 @@ TEST(Controller, ParamsFromProfileMapsTheProfile) {
   EXPECT_DOUBLE_EQ(p.supervisor.axis[AxisIndex(kLeft, kAxisZ)].hard_max_m, 0.5);
   EXPECT_EQ(p.walking.brake_decel_mps2, 4.0);
   EXPECT_EQ(p.supervisor.stop_decel_mps2, 4.0);
+  EXPECT_EQ(p.speed.stop.belt_accel_mps2, 4.0);  // a user who stops: the belt within the stop deceleration
   EXPECT_EQ(p.supervisor.estop_missed_periods, 3);
   EXPECT_EQ(p.supervisor.sensor_timeout_s, 0.004);
   EXPECT_EQ(p.speed.mode, SpeedMode::kDynamic);
@@ -118,7 +119,9 @@ TEST(Controller, NothingMovesUntilActivated) {
 }
 
 TEST(Controller, AStandingUserIsHeldOnTheGroundAndBothFeetSlideTogether) {
-  IdealGantries r(ParamsFromProfile(Profile()));  // fixed 0.4 m/s
+  ControllerParams params = ParamsFromProfile(Profile());  // fixed 0.4 m/s
+  params.speed.stop.enabled = false;  // the belt under a user who stands on: the rear-limit brake, not the stop law
+  IdealGantries r(params);
   for (auto& f : r.in.foot) f.x_m = 0.3;    // room to slide 0.5 s before the rear soft limit (-0.48)
   VirtualUser u;
   r.Activate();
@@ -142,6 +145,42 @@ TEST(Controller, AStandingUserIsHeldOnTheGroundAndBothFeetSlideTogether) {
   EXPECT_GE(r.Foot(kRight).x_m, r.p.walking.soft_limits.x_min_m - 1e-3);  // the 4 ms servo lag
   EXPECT_NEAR(r.out.foot[kRight].vx_cmd_mps, 0.0, 0.01);
   EXPECT_EQ(r.out.fault, FaultCode::kNone);
+}
+
+TEST(Controller, AUserWhoStopsIsBroughtToRestWithinTheStopDecelerationAndHeld) {
+  // Fixed 0.4 m/s; the user stands in double stance from activation, with no walking double stance seen yet: the
+  // stop threshold is T_min. The belt runs until then, brakes at the profile's stop deceleration, and holds.
+  const ControllerParams params = ParamsFromProfile(Profile());
+  IdealGantries r(params);
+  for (auto& f : r.in.foot) f.x_m = 0.3;
+  VirtualUser u;
+  r.Activate();
+  const double t0 = r.in.t_s;
+  const double t_stop = params.speed.stop.min_double_stance_s, a = params.speed.stop.belt_accel_mps2;
+  double prev_v = 0.4, max_decel = 0.0, rest_t = -1.0;
+  bool stopped_seen = false;
+  for (int k = 0; k < 1500; ++k) {
+    u.Apply(r);
+    r.Tick();
+    const double v = r.out.walk_speed_mps;
+    max_decel = std::max(max_decel, (prev_v - v) / r.p.period_s);
+    prev_v = v;
+    if (r.in.t_s - t0 < t_stop - 0.01) {
+      ASSERT_DOUBLE_EQ(v, 0.4) << "t " << r.in.t_s - t0;
+    }
+    stopped_seen = stopped_seen || r.out.user_stopped;
+    if (v == 0.0 && rest_t < 0) rest_t = r.in.t_s - t0;
+  }
+  EXPECT_TRUE(stopped_seen);
+  EXPECT_LE(max_decel, a * (1 + 1e-9));
+  // At rest after T_min + v / a (the deceleration ramp), to a step.
+  EXPECT_NEAR(rest_t, t_stop + 0.4 / a, 3 * r.p.period_s);
+  // Held: no belt, the platforms at rest, both where the belt left them: 0.3 - v T_min - v^2 / (2 a).
+  EXPECT_EQ(r.out.walk_speed_mps, 0.0);
+  EXPECT_EQ(r.out.foot[kRight].vx_cmd_mps, 0.0);
+  EXPECT_NEAR(r.Foot(kRight).x_m, 0.3 - 0.4 * t_stop - 0.4 * 0.4 / (2 * a), 0.01);
+  EXPECT_EQ(r.out.fault, FaultCode::kNone);
+  EXPECT_EQ(r.out.mode, SupervisorMode::kActive);
 }
 
 TEST(Controller, AScriptedWalkAlternatesPhasesWithTimedEvents) {

@@ -6,10 +6,57 @@
 
 namespace forcebot::control {
 
+double StopThreshold(const UserStopParams& p, const UserStopState& s) noexcept {
+  double d_ref_s = 0.0;
+  for (double d : s.recent_s) d_ref_s = std::max(d_ref_s, d);
+  return std::clamp(p.own_double_stance_factor * d_ref_s, p.min_double_stance_s, p.max_double_stance_s);
+}
+
+UserStopOutput Step(const UserStopParams& p, UserStopState& s, const UserStopInput& in, double dt_s) noexcept {
+  UserStopOutput out;
+  const double speed_mps = in.speed_mps;
+  out.threshold_s = StopThreshold(p, s);
+  if (!p.enabled) {
+    out.belt_speed_mps = speed_mps;
+    return out;
+  }
+  // dv = the speed the GRF gave the user since the last toe-off; losing beta v of it latches until a toe-off.
+  if (in.toe_off) {
+    s.speed_change_mps = 0.0;
+    s.lost_speed = false;
+  } else if (in.user_mass_kg > 0.0 && std::isfinite(in.grf_x_N)) {
+    s.speed_change_mps += in.grf_x_N * dt_s / in.user_mass_kg;
+  }
+  if (in.double_stance && p.speed_loss_fraction > 0.0 && speed_mps > 0.0 &&
+      s.speed_change_mps <= -p.speed_loss_fraction * speed_mps)
+    s.lost_speed = true;
+  if (in.double_stance) {
+    s.double_stance_s += dt_s;
+  } else {
+    // The double stance ended in a toe-off: a walking one joins the history (a stop does not).
+    if (s.double_stance_s > 0.0 && !s.stopped) {
+      s.recent_s[static_cast<std::size_t>(s.recent_next)] = s.double_stance_s;
+      s.recent_next = (s.recent_next + 1) % kStopHistory;
+    }
+    s.double_stance_s = 0.0;
+  }
+  s.stopped = (in.double_stance && s.double_stance_s >= out.threshold_s) || s.lost_speed;
+  // v_belt(k) = clamp(stopped ? 0 : v, v_belt(k-1) - a T, v_belt(k-1) + a T)
+  const double target_mps = s.stopped ? 0.0 : speed_mps;
+  const double dv = p.belt_accel_mps2 * dt_s;
+  s.belt_mps = s.has_belt ? std::clamp(target_mps, s.belt_mps - dv, s.belt_mps + dv) : target_mps;
+  s.has_belt = true;
+  out.belt_speed_mps = s.belt_mps;
+  out.stopped = s.stopped;
+  out.limiting = s.belt_mps < speed_mps;
+  return out;
+}
+
 void ResetSpeed(SpeedEstimatorState& s) noexcept {
   s.v_est_mps = 0.0;
   s.standstill_s = 0.0;
   s.standing = false;
+  s.stop = UserStopState{};
   // The bias is a property of the sensors, not of the walk: it is kept.
 }
 
@@ -57,9 +104,21 @@ SpeedEstimatorOutput Step(const SpeedEstimatorParams& p, SpeedEstimatorState& s,
     s.v_est_mps = std::clamp(s.v_est_mps, 0.0, p.max_speed_mps);
     if (!std::isfinite(s.v_est_mps)) s.v_est_mps = 0.0;
   }
+  // The user who stops: the belt brakes to rest (dynamic: the estimate with it, so it restarts from rest).
+  UserStopInput stop_in;
+  stop_in.double_stance = in.stance[kRight] && in.stance[kLeft];
+  stop_in.toe_off = in.toe_off;
+  for (int i = 0; i < kNumFeet; ++i)
+    if (in.stance[i]) stop_in.grf_x_N -= in.force_x_N[i] - s.bias_x_N[i];
+  stop_in.user_mass_kg = p.user_mass_kg;
+  stop_in.speed_mps = s.v_est_mps;
+  const UserStopOutput stop = Step(p.stop, s.stop, stop_in, dt_s);
+  if (p.mode == SpeedMode::kDynamic) s.v_est_mps = stop.belt_speed_mps;
+  out.user_stopped = stop.stopped;
+  out.belt_limited = stop.limiting;
   out.standing = s.standing;
-  out.walk_speed_mps = s.v_est_mps;
-  out.platform_vx_mps = -s.v_est_mps;
+  out.walk_speed_mps = stop.belt_speed_mps;
+  out.platform_vx_mps = -stop.belt_speed_mps;
   return out;
 }
 

@@ -21,6 +21,7 @@ SpeedEstimatorParams Dynamic() {
   p.user_mass_kg = 70.0;
   p.force_deadband_N = 0.0;
   p.standstill_time_s = 1e9;  // off unless a test wants it
+  p.stop.enabled = false;      // the user-stop law too (its own tests below)
   return p;
 }
 
@@ -39,7 +40,9 @@ TEST(SpeedEstimator, FixedModeGivesTheSetSpeedClamped) {
   EXPECT_DOUBLE_EQ(o.walk_speed_mps, 0.4);
   EXPECT_DOUBLE_EQ(o.platform_vx_mps, -0.4);
   p.fixed_speed_mps = 0.9;
-  EXPECT_DOUBLE_EQ(Step(p, s, Stance(0.0, 0.0), kT).walk_speed_mps, 0.5);
+  EXPECT_DOUBLE_EQ(Step(p, s, Stance(0.0, 0.0), kT).walk_speed_mps, 0.4 + p.stop.belt_accel_mps2 * kT);  // ramps
+  SpeedEstimatorState fresh;
+  EXPECT_DOUBLE_EQ(Step(p, fresh, Stance(0.0, 0.0), kT).walk_speed_mps, 0.5);
   SpeedEstimatorInput off = Stance(0.0, 0.0);
   off.enabled = false;
   EXPECT_DOUBLE_EQ(Step(p, s, off, kT).walk_speed_mps, 0.0);
@@ -209,6 +212,129 @@ TEST(Travel, IntegratesPlatformVelocityAndReportsTheUsersTravel) {
   EXPECT_NEAR(o.travel_x_m, 4.0, 1e-9);
   EXPECT_NEAR(o.travel_z_m, 0.8, 1e-9);
   EXPECT_NEAR(o.travel_z_m / o.travel_x_m, 0.2, 1e-12);
+}
+
+// --- The user who stops (UserStopParams): both speed modes. ---
+
+// A walk in fixed mode: n steps of a double stance ds_s then a single stance ss_s (one foot swings).
+void Walk(const SpeedEstimatorParams& p, SpeedEstimatorState& s, int n, double ds_s, double ss_s) {
+  for (int i = 0; i < n; ++i) {
+    for (double t = 0; t < ds_s - 1e-9; t += kT) ASSERT_EQ(Step(p, s, Stance(0.0, 0.0), kT).walk_speed_mps, 0.4);
+    SpeedEstimatorInput off = Stance(0.0, 0.0, i % 2 == 0, i % 2 != 0);
+    off.toe_off = true;
+    ASSERT_EQ(Step(p, s, off, kT).walk_speed_mps, 0.4);
+    off.toe_off = false;
+    for (double t = kT; t < ss_s - 1e-9; t += kT) ASSERT_EQ(Step(p, s, off, kT).walk_speed_mps, 0.4);
+  }
+}
+
+TEST(UserStop, TheThresholdIsTheUsersOwnDoubleStanceTimesKClampedToThePhysiologicalRange) {
+  UserStopParams p;
+  UserStopState s;
+  EXPECT_DOUBLE_EQ(StopThreshold(p, s), p.min_double_stance_s);  // none seen yet: T_min
+  s.recent_s = {0.2, 0.3};
+  EXPECT_DOUBLE_EQ(StopThreshold(p, s), 0.6);  // k_ds x the longer
+  s.recent_s = {0.8, 0.1};
+  EXPECT_DOUBLE_EQ(StopThreshold(p, s), p.max_double_stance_s);
+  s.recent_s = {0.1, 0.1};
+  EXPECT_DOUBLE_EQ(StopThreshold(p, s), p.min_double_stance_s);
+}
+
+TEST(UserStop, FixedModeBrakesAtTheLimitAfterALongDoubleStanceAndRestartsAtTheNextToeOff) {
+  SpeedEstimatorParams p;  // fixed 0.4 m/s
+  p.stop.belt_accel_mps2 = 2.0;
+  SpeedEstimatorState s;
+  // Walking: double stances of 0.35 s (slow walking), single stances of 0.7 s: the belt never moves off 0.4.
+  Walk(p, s, 4, 0.35, 0.7);
+  const double t_stop = StopThreshold(p.stop, s.stop);
+  EXPECT_NEAR(t_stop, 2.0 * 0.35, 2 * kT);
+  // The user stops in double stance: 0.4 until T_stop, then -a per second to 0, then held.
+  double t = 0, prev = 0.4, rest_t = -1;
+  for (; t < 3.0; t += kT) {
+    const SpeedEstimatorOutput o = Step(p, s, Stance(0.0, 0.0), kT);
+    if (t < t_stop - 2 * kT) {
+      ASSERT_EQ(o.walk_speed_mps, 0.4) << t;
+    }
+    ASSERT_LE(prev - o.walk_speed_mps, p.stop.belt_accel_mps2 * kT * (1 + 1e-9)) << t;
+    ASSERT_GE(o.walk_speed_mps, 0.0);
+    if (o.walk_speed_mps == 0.0 && rest_t < 0) rest_t = t;
+    if (rest_t >= 0) {
+      ASSERT_EQ(o.walk_speed_mps, 0.0) << "held at rest";
+    }
+    prev = o.walk_speed_mps;
+    EXPECT_EQ(o.platform_vx_mps, -o.walk_speed_mps);
+  }
+  EXPECT_NEAR(rest_t, t_stop + 0.4 / 2.0, 3 * kT);
+  EXPECT_TRUE(s.stop.stopped);
+  // A toe-off: walking again, the belt ramps back at a to the fixed speed.
+  SpeedEstimatorInput go = Stance(0.0, 0.0, true, false);
+  go.toe_off = true;
+  SpeedEstimatorOutput o = Step(p, s, go, kT);
+  EXPECT_FALSE(o.user_stopped);
+  EXPECT_NEAR(o.walk_speed_mps, 2.0 * kT, 1e-12);
+  go.toe_off = false;
+  for (int k = 0; k < 100; ++k) o = Step(p, s, go, kT);
+  EXPECT_NEAR(o.walk_speed_mps, 2.0 * 0.101, 1e-9);
+  for (int k = 0; k < 200; ++k) o = Step(p, s, go, kT);
+  EXPECT_EQ(o.walk_speed_mps, 0.4);
+  EXPECT_FALSE(o.belt_limited);
+}
+
+TEST(UserStop, AUserWhoResistsTheBeltStopsItBeforeTheDoubleStanceTimes) {
+  // Double stance, the user standing against a running belt: the legs pull the platforms forward, +50 N each (a GRF
+  // of -100 N on a 70 kg user). The speed lost since the last toe-off reaches beta v = 0.2 m/s after 0.14 s, well
+  // before T_min.
+  SpeedEstimatorParams p;
+  SpeedEstimatorState s;
+  const SpeedEstimatorInput in = Stance(50.0, 50.0);
+  double t_stopped = -1;
+  for (double t = 0; t < 0.5; t += kT) {
+    const SpeedEstimatorOutput o = Step(p, s, in, kT);
+    if (o.user_stopped && t_stopped < 0) t_stopped = t;
+  }
+  EXPECT_NEAR(t_stopped, 0.5 * 0.4 * 70.0 / 100.0, 2 * kT);
+  EXPECT_LT(t_stopped, p.stop.min_double_stance_s);
+  EXPECT_EQ(s.stop.belt_mps, 0.0);
+  // Walking: 0.1 s double stances with that braking, each after a toe-off and a 0.1 s single stance: each lose
+  // 0.14 m/s, less than half the belt, and the belt runs on.
+  SpeedEstimatorState w;
+  for (int k = 0; k < 2000; ++k) {
+    const bool double_stance = (k / 100) % 2 == 0;
+    SpeedEstimatorInput step = double_stance ? Stance(50.0, 50.0) : Stance(0.0, 0.0, true, false);
+    step.toe_off = k % 200 == 100;
+    ASSERT_EQ(Step(p, w, step, kT).walk_speed_mps, 0.4) << k;
+  }
+  // A single stance's own braking does not count (the swing is the user's business): 100 N for 0.5 s, no stop.
+  SpeedEstimatorState single;
+  for (int k = 0; k < 500; ++k) ASSERT_EQ(Step(p, single, Stance(100.0, 0.0, true, false), kT).walk_speed_mps, 0.4);
+}
+
+TEST(UserStop, DynamicModeBrakesTheEstimateAndItRestartsFromRest) {
+  SpeedEstimatorParams p = Dynamic();
+  p.stop.enabled = true;
+  SpeedEstimatorState s;
+  s.v_est_mps = 0.4;
+  // Standing in double stance with no force: the estimate holds 0.4 (no leak) until T_min, then brakes at a.
+  SpeedEstimatorOutput o;
+  for (int k = 0; k < 1000; ++k) o = Step(p, s, Stance(0.0, 0.0), kT);
+  EXPECT_TRUE(o.user_stopped);
+  EXPECT_EQ(o.walk_speed_mps, 0.0);
+  EXPECT_EQ(s.v_est_mps, 0.0);
+  // A push-off after a toe-off: the estimate integrates from rest, a = 35 N / 70 kg.
+  SpeedEstimatorInput push = Stance(-35.0, 0.0, true, false);
+  push.toe_off = true;
+  o = Step(p, s, push, kT);
+  push.toe_off = false;
+  for (int k = 1; k < 200; ++k) o = Step(p, s, push, kT);
+  EXPECT_NEAR(o.walk_speed_mps, 0.5 * 0.2, 1e-9);
+  EXPECT_FALSE(o.user_stopped);
+}
+
+TEST(UserStop, OffLeavesTheBeltRunning) {
+  SpeedEstimatorParams p;
+  p.stop.enabled = false;
+  SpeedEstimatorState s;
+  for (int k = 0; k < 3000; ++k) ASSERT_EQ(Step(p, s, Stance(100.0, 100.0), kT).walk_speed_mps, 0.4);
 }
 
 }  // namespace

@@ -161,7 +161,9 @@ TEST(VrLink, HeartbeatLostStopsWithVrLinkLostFlatGroundAndLatchesUntilReset) {
   EXPECT_EQ(rig.controller.output().fault, FaultCode::kNone);
   rig.Run(0.9 + timeout_s + 0.01, 0);
   EXPECT_EQ(rig.controller.output().fault, FaultCode::kVrLinkLost);
-  EXPECT_EQ(rig.controller.output().mode, SupervisorMode::kStopping);
+  // Stopping, or already held: the user has stood for 1.9 s, so the user-stop law had brought the belt to rest.
+  EXPECT_TRUE(rig.controller.output().mode == SupervisorMode::kStopping ||
+              rig.controller.output().mode == SupervisorMode::kHeld);
   EXPECT_EQ(rig.controller.output().walk_speed_mps, 0.0);
   rig.Run(rig.t_s + 1.0, 0);
   EXPECT_EQ(rig.controller.output().mode, SupervisorMode::kHeld);

@@ -274,7 +274,9 @@ ReplayMetrics Measure(const ReplayResult& r, const sim::SimTruth& truth) {
   t.x_limits = r.profile.x.limits;
   t.z_limits = r.profile.z.limits;
   t.slope = r.options.terrain.kind == "slope";
-  return MeasureReplay(t, {truth.walking_speed_mps, truth.travel_x_m, truth.travel_z_m}, r.options.transition_window_s);
+  return MeasureReplay(t, {truth.walking_speed_mps, truth.travel_x_m, truth.travel_z_m,
+                           r.user_model.active ? r.user_model.duration_s : 1e300},
+                       r.options.transition_window_s);
 }
 
 }  // namespace

@@ -141,20 +141,42 @@ void MeasureSwing(const ReplayTrace& t, const Phases& p, double transition_windo
   m.transition_window_s = transition_window_s;
 }
 
-// The controller's walking speed over the second half of the run, and its travel at the end, beside the truth.
+// A user who stops inside the run: from the walk's end, when the belt is at rest for good, its largest deceleration
+// and the rearmost platform.
+void MeasureUserStop(const ReplayTrace& t, const ReplayTruth& truth, ReplayMetrics& m) {
+  const auto& rows = *t.rows;
+  if (rows.empty() || !(truth.walk_end_s < rows.back().t_s)) return;
+  ReplayMetrics::UserStop& u = m.user_stop;
+  u.stopped = true;
+  u.walk_end_s = truth.walk_end_s;
+  u.rearmost_x_m = 1e300;
+  double rest_t_s = -1;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].t_s < truth.walk_end_s) continue;
+    u.decel_max_mps2 = std::max(u.decel_max_mps2, (rows[i - 1].walk_speed_mps - rows[i].walk_speed_mps) / t.period_s);
+    u.rearmost_x_m = std::min({u.rearmost_x_m, rows[i].r.x_m, rows[i].l.x_m});
+    if (rows[i].walk_speed_mps != 0.0) rest_t_s = -1;
+    else if (rest_t_s < 0) rest_t_s = rows[i].t_s;
+  }
+  u.to_rest_s = rest_t_s < 0 ? -1.0 : rest_t_s - truth.walk_end_s;
+}
+
+// The controller's walking speed over the second half of the walk, and its travel at the end, beside the truth.
 void MeasureSpeedAndTravel(const ReplayTrace& t, const ReplayTruth& truth, ReplayMetrics& m) {
   const auto& rows = *t.rows;
   const std::size_t n = rows.size();
+  std::size_t n_walk = 0;  // rows while the user walks
+  while (n_walk < n && rows[n_walk].t_s < truth.walk_end_s) ++n_walk;
   double est = 0;
   std::size_t est_n = 0;
-  for (std::size_t i = n / 2; i < n; ++i) {
+  for (std::size_t i = n_walk / 2; i < n_walk; ++i) {
     est += rows[i].walk_speed_mps;
     ++est_n;
   }
   m.walk_speed_true_mps = truth.walking_speed_mps;
   m.walk_speed_est_mps = est_n ? est / static_cast<double>(est_n) : 0.0;
-  m.walk_speed_steady_from_s = rows.empty() ? 0.0 : rows[n / 2].t_s;
-  m.walk_speed_steady_to_s = rows.empty() ? 0.0 : rows.back().t_s;
+  m.walk_speed_steady_from_s = n_walk ? rows[n_walk / 2].t_s : 0.0;
+  m.walk_speed_steady_to_s = n_walk ? rows[n_walk - 1].t_s : 0.0;
   m.travel_x_m = n ? rows.back().travel_x_m : 0.0;
   m.travel_z_m = n ? rows.back().travel_z_m : 0.0;
   m.travel_true_x_m = truth.travel_x_m;
@@ -232,6 +254,7 @@ ReplayMetrics MeasureReplay(const ReplayTrace& t, const ReplayTruth& truth, doub
   MeasurePhase(p, t.period_s, m);
   MeasureSwing(t, p, transition_window_s, m);
   MeasureSpeedAndTravel(t, truth, m);
+  MeasureUserStop(t, truth, m);
   MeasureLimitsAndStops(t, m);
   MeasureSteps(t, p, m);
   return m;
@@ -261,6 +284,11 @@ nlohmann::json ReplayMetricsJson(const ReplayMetrics& m) {
   j["travel_z_m"] = m.travel_z_m;
   j["travel_true_x_m"] = m.travel_true_x_m;
   j["travel_true_z_m"] = m.travel_true_z_m;
+  if (m.user_stop.stopped)
+    j["user_stop"] = {{"walk_end_s", m.user_stop.walk_end_s},
+                      {"to_rest_s", m.user_stop.to_rest_s},
+                      {"belt_decel_max_mps2", m.user_stop.decel_max_mps2},
+                      {"rearmost_x_m", m.user_stop.rearmost_x_m}};
   j["limit_violations"] = m.limit_violations;
   j["safe_stops"] = m.safe_stops;
   j["fault"] = static_cast<int>(m.first_fault);

@@ -13,7 +13,10 @@
 //   swing_tracking_error_p95   |v_cmd - v| (2-D, m/s) in swing, outside +-transition_window_s of every phase
 //                              change of that foot
 //   transition_tracking_error_peak   the same, inside those windows (peak)
-//   walk_speed_est_mps         mean of the estimate over the steady part (second half of the run)
+//   walk_speed_est_mps         mean of the estimate over the steady part (second half of the walk)
+//   user_stop                  when the virtual user stops walking inside the run (the trial's end): the time from
+//                              it until the belt (walk_speed_mps) is at rest for good, the belt's largest
+//                              deceleration after it, and the rearmost platform x from then on
 //   travel                     the controller's d_x, d_z against the truth (walking speed x time)
 //   limit_violations           cycles with an axis beyond its hard travel
 //   safe_stops                 times the supervisor left "active" for "stopping"
@@ -69,6 +72,12 @@ struct ReplayMetrics {
   double travel_x_m = 0, travel_z_m = 0;
   double travel_true_x_m = 0, travel_true_z_m = 0;
 
+  // The user who stops (stopped = false: the walk lasts the whole run). to_rest_s < 0: the belt never rested.
+  struct UserStop {
+    bool stopped = false;
+    double walk_end_s = 0, to_rest_s = -1, decel_max_mps2 = 0, rearmost_x_m = 0;
+  } user_stop;
+
   std::size_t limit_violations = 0;
   std::size_t safe_stops = 0;
   control::FaultCode first_fault = control::FaultCode::kNone;  // the first non-zero fault code in the log
@@ -92,6 +101,7 @@ struct ReplayTrace {
 struct ReplayTruth {
   double walking_speed_mps = 0;
   double travel_x_m = 0, travel_z_m = 0;
+  double walk_end_s = 1e300;  // the user walks until then (the trial's end) and stands after
 };
 
 // Measures every figure. transition_window_s: the half-width around phase changes excluded from the swing

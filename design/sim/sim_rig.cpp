@@ -208,7 +208,8 @@ void SimRig::Build(const profile::RigProfile& pr, const UserMotion& motion) {
       "(stance load; weight share where no plate); reference = trial placed on the rig, time / K, adapted to a "
       "flat-strapped plate: stance no-slip on the belt from the landing point and flat on the ground; swing x "
       "leaves the belt continuously and covers the extra distance within the trial's own peak swing speed, "
-      "swing z lifts from the foot's toe-off height and lands on the landing ground (design/sim/virtual_user.hpp)";
+      "swing z lifts from the foot's toe-off height and lands on the landing ground; after the trial the user stands "
+      "(stance feet stop sliding, a swing foot is set down, the weight shared; design/sim/virtual_user.hpp)";
 
   has_user_ = !motion.empty();
   if (has_user_) {

@@ -137,6 +137,8 @@ PlacedMotion PlaceUserMotion(const UserMotion& m, const PlacementParams& p) {
   out.mass_scale = p.user_mass_kg / m.subject_mass_kg;
   out.trial_start_s = t[i0];
   out.walking_speed_mps = m.walking_speed_mps / K;
+  out.weight_N = p.user_mass_kg * p.gravity_mps2;
+  out.stand_settle_s = p.stand_settle_s;
 
   // Phase intervals [a, b) of constant stance flag per foot, in trial indices from i0.
   struct Interval {
@@ -338,6 +340,33 @@ PlacedMotion PlaceUserMotion(const UserMotion& m, const PlacementParams& p) {
   return out;
 }
 
+namespace {
+
+// After the trial (tau >= 0 since its end): the user stands (user_motion.hpp, SampleFoot). u holds the last sample.
+void StandAfterTheEnd(const PlacedMotion& m, int foot, double tau_s, UserSample& u) noexcept {
+  const double T = m.stand_settle_s;
+  const double r1 = T > 0 ? std::clamp(tau_s / T, 0.0, 1.0) : 1.0;
+  const double r2 = T > 0 ? std::clamp((tau_s - T) / T, 0.0, 1.0) : 1.0;
+  const bool other_stance = m.foot[1 - (foot & 1)].stance[m.n - 1] != 0;
+  const double half_N = 0.5 * m.weight_N;
+  u.standing_s = tau_s;
+  u.settle_s = T;
+  if (u.stance) {
+    // Last sample's load -> the standing share (alone or with the other foot) -> half the weight.
+    const double share_N = other_stance ? half_N : m.weight_N;
+    u.load_x_N *= 1.0 - r1;
+    u.load_z_N += (-share_N - u.load_z_N) * r1 + (share_N - half_N) * r2;
+    return;
+  }
+  u.set_down = tau_s < T;
+  u.stance = !u.set_down;
+  u.load_x_N = 0.0;
+  u.load_z_N = -half_N * r2;
+  u.z_impedance_weight *= 1.0 - r2;
+}
+
+}  // namespace
+
 UserSample SampleFoot(const PlacedMotion& m, int foot, double t_s) noexcept {
   UserSample u;
   const PlacedFoot& f = m.foot[foot];
@@ -391,6 +420,8 @@ UserSample SampleFoot(const PlacedMotion& m, int foot, double t_s) noexcept {
     u.swing_vpk_mps = f.swing_vpk_mps[i];
   }
   u.stance = f.stance[i] != 0;
+  u.walk_end_s = m.duration_s;
+  if (u.ended) StandAfterTheEnd(m, foot, t_s - m.duration_s, u);
   return u;
 }
 

@@ -45,6 +45,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,9 @@ struct PlacementParams {
   double stance_blend_trial_s = 0.03;
   double weight_share_ramp_trial_s = 0.05;
   double swing_blend_fraction = 0.3;  // beta (virtual_user.hpp), for x_path
+  // After the trial the user stands: the last foot set down and the weight shared within this time, each
+  // (assumption: about a slow walk's double support, 0.2-0.4 s; speed_estimator.hpp cites the figures).
+  double stand_settle_s = 0.3;
 };
 
 // One foot placed on the rig, sim time base t_i = i dt_s.
@@ -121,6 +125,8 @@ struct PlacedMotion {
   double x_offset_m = 0;
   double trial_start_s = 0;
   double walking_speed_mps = 0; // trial speed / K
+  double weight_N = 0;          // W = user_mass_kg g (the standing share after the end)
+  double stand_settle_s = 0.3;  // T (PlacementParams)
   PlacedFoot foot[2];
 };
 
@@ -128,7 +134,13 @@ struct PlacedMotion {
 PlacedMotion PlaceUserMotion(const UserMotion& motion, const PlacementParams& params);
 
 // The placed reference of one foot at sim time t_s (linear interpolation; stance and weight flags of the
-// sample at or before t). Before 0: the first sample; after the end: the last one, held still (v = a = 0).
+// sample at or before t). Before 0: the first sample; after the end: the last one, held still (v = a = 0), and
+// the user has stopped walking and stands (tau = t - duration, T = stand_settle_s):
+//   a foot in stance at the end stays in stance (virtual_user.hpp: its reference stops sliding with the belt);
+//   a foot in swing at the end is set down where it is over T (virtual_user.hpp) and is in stance from tau = T;
+//   the stance load goes, linearly over T, from the last sample's to the standing share (0, -W / n_stance),
+//   W = m_user g, n_stance the feet in stance at the end; once the last foot is down, over the next T, to
+//   (0, -W / 2) on each foot; the set-down foot's vertical impedance weight fades out over that same T.
 // Smootherstep S(u) = 6u^5 - 15u^4 + 10u^3 on u clamped to [0, 1] and its first two derivatives in u.
 struct Smoothstep5 {
   double s = 0, ds = 0, dds = 0;
@@ -144,6 +156,12 @@ struct UserSample {
   double swing_wg_m = 0, swing_xm_total_m = 0, landing_x_m = 0, swing_vpk_mps = 0;
   bool stance = false;
   bool ended = false;
+  // The user's walk ends at walk_end_s (the trial's end; +inf: never); standing_s = t - walk_end_s once it has
+  // ended (< 0 before), settle_s = the set-down time T. The virtual user reads them (virtual_user.hpp).
+  double walk_end_s = std::numeric_limits<double>::infinity();
+  double standing_s = -1.0;
+  double settle_s = 0.0;
+  bool set_down = false;  // in swing at the end: this foot is being set down (standing_s < settle_s)
 };
 UserSample SampleFoot(const PlacedMotion& motion, int foot, double t_s) noexcept;
 

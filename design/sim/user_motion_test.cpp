@@ -165,6 +165,68 @@ TEST(UserMotion, SamplingInterpolatesAndHoldsAtTheEnd) {
   EXPECT_EQ(end.x_m, pm.foot[0].x_m.back());
 }
 
+// The motion cut to its first n samples (both feet).
+UserMotion Cut(UserMotion m, std::size_t n) {
+  for (FootMotion& f : m.foot) {
+    for (std::vector<double>* v : {&f.t_s, &f.x_m, &f.z_m, &f.vx_mps, &f.vz_mps, &f.ax_mps2, &f.az_mps2, &f.grf_x_N,
+                                   &f.grf_z_N})
+      v->resize(n);
+    f.grf_valid.resize(n);
+    f.stance.resize(n);
+  }
+  return m;
+}
+
+TEST(UserMotion, AfterTheTrialTheUserStandsWithTheWeightShared) {
+  const UserMotion full = MakeSyntheticGait(SyntheticGait{});
+  // Cut where the right foot swings and the left stands (the walk ends mid-step).
+  std::size_t n = 0;
+  for (std::size_t i = 1; i < full.foot[0].size(); ++i)
+    if (!full.foot[0].stance[i] && full.foot[1].stance[i] && full.foot[0].z_m[i] > full.foot[0].z_m[0] + 0.02) {
+      n = i + 1;
+      break;
+    }
+  ASSERT_GT(n, 0u);
+  const PlacedMotion pm = PlaceUserMotion(Cut(full, n), Placement(1.0));
+  const double W = 90 * 9.81, T = pm.stand_settle_s, ground = 0.12;
+  ASSERT_GT(T, 0.0);
+  const double te = pm.duration_s;
+  const UserSample last_left = SampleFoot(pm, 1, te);
+  // Half-way through the set-down: the right foot still swings, unloaded; the left carries the weight's way.
+  const UserSample r_half = SampleFoot(pm, 0, te + 0.5 * T), l_half = SampleFoot(pm, 1, te + 0.5 * T);
+  EXPECT_TRUE(r_half.set_down);
+  EXPECT_FALSE(r_half.stance);
+  EXPECT_EQ(r_half.load_z_N, 0.0);
+  EXPECT_TRUE(l_half.stance);
+  EXPECT_NEAR(l_half.load_z_N, last_left.load_z_N + 0.5 * (-W - last_left.load_z_N), 1e-9);
+  // The set-down reference: from where the swing ended to the ground, smoothly, x held.
+  const UserLawParams law;
+  const LandingState l;
+  const FootRef z0 = UserReference(law, SampleFoot(pm, 0, te + 1e-9), l, ground, pm.walking_speed_mps, te + 1e-9);
+  const FootRef zh = UserReference(law, r_half, l, ground, pm.walking_speed_mps, te + 0.5 * T);
+  EXPECT_NEAR(zh.z_m, 0.5 * (z0.z_m + ground), 1e-6);  // S(1/2) = 1/2
+  EXPECT_EQ(zh.vx_mps, 0.0);
+  EXPECT_NEAR(zh.x_m, z0.x_m, 1e-12);
+  EXPECT_NEAR(UserReference(law, SampleFoot(pm, 0, te + T - 1e-9), l, ground, 0.4, te + T - 1e-9).z_m, ground, 1e-6);
+  // Once both are down and settled: both in stance, half the weight each, no horizontal load.
+  for (int f = 0; f < 2; ++f) {
+    const UserSample u = SampleFoot(pm, f, te + 2 * T + 0.1);
+    EXPECT_TRUE(u.stance) << f;
+    EXPECT_NEAR(u.load_z_N, -W / 2, 1e-9) << f;
+    EXPECT_EQ(u.load_x_N, 0.0) << f;
+    EXPECT_EQ(u.z_impedance_weight, f == 0 ? 0.0 : SampleFoot(pm, f, te).z_impedance_weight) << f;
+  }
+  // A standing foot's reference stops sliding with the belt at the walk's end.
+  LandingState anchored;
+  anchored.x_anchor_m = 0.2;
+  anchored.t_anchor_s = te - 0.5;
+  for (double t : {te + 0.1, te + 5.0}) {
+    const FootRef r = UserReference(law, SampleFoot(pm, 1, t), anchored, ground, 0.4, t);
+    EXPECT_NEAR(r.x_m, 0.2 - 0.4 * 0.5, 1e-12);
+    EXPECT_EQ(r.vx_mps, 0.0);
+  }
+}
+
 TEST(UserMotion, TrialStartDropsTheSamplesBefore) {
   const UserMotion m = MakeSyntheticGait(SyntheticGait{});
   PlacementParams p = Placement(1.0);

@@ -10,8 +10,10 @@ namespace forcebot::sim {
 FootRef UserReference(const UserLawParams& p, const UserSample& s, const LandingState& l, double ground_z_m,
                       double belt_speed_mps, double t_s) noexcept {
   if (s.stance) {
-    return FootRef{l.x_anchor_m - belt_speed_mps * (t_s - l.t_anchor_s), ground_z_m + l.dz_land_m, -belt_speed_mps,
-                   0.0, 0.0, 0.0};
+    // On the belt from the landing point while walking; from the walk's end on it stands (the slide stops).
+    const double t_slide_s = std::max(0.0, std::min(t_s, s.walk_end_s) - l.t_anchor_s);
+    return FootRef{l.x_anchor_m - belt_speed_mps * t_slide_s, ground_z_m + l.dz_land_m,
+                   t_s < s.walk_end_s ? -belt_speed_mps : 0.0, 0.0, 0.0, 0.0};
   }
   const double beta = p.swing_blend_fraction, du = s.swing_rate_per_s / beta;
   const Smoothstep5 b1 = Smootherstep(s.swing_progress / beta), b2 = Smootherstep((s.swing_progress - 1 + beta) / beta);
@@ -28,6 +30,16 @@ FootRef UserReference(const UserLawParams& p, const UserSample& s, const Landing
   r.z_m = s.z_m + Az * (1 - b1.s) + Bz * b2.s;
   r.vz_mps = s.vz_mps + (-Az * b1.ds + Bz * b2.ds) * du;
   r.az_mps2 = s.az_mps2 + (-Az * b1.dds + Bz * b2.dds) * du * du;
+  if (s.set_down && s.settle_s > 0) {
+    // The walk has ended in swing: the foot is set down where it is, z = z_end + (z_g - z_end) S(tau / T).
+    const Smoothstep5 d = Smootherstep(s.standing_s / s.settle_s);
+    const double dz = ground_z_m + l.dz_land_m - r.z_m;
+    r.z_m += dz * d.s;
+    r.vz_mps = dz * d.ds / s.settle_s;
+    r.az_mps2 = dz * d.dds / (s.settle_s * s.settle_s);
+    r.vx_mps = 0.0;
+    r.ax_mps2 = 0.0;
+  }
   return r;
 }
 

@@ -30,6 +30,10 @@
 //   F_x   = F_imp,x + L_x                             (x: the leg keeps the foot with the body in stance too)
 //   F_z   = (1 - w) F_imp,z + L_z                     (z: the GRF carries stance; the impedance fades out after
 //                                                      heel strike and back in after toe-off)
+// After the trial's last sample the user has stopped walking and stands (user_motion.hpp, SampleFoot): a stance
+// foot's reference stops sliding (x_ref = x_hs - v_belt (t_end - t_hs), vx_ref = 0: a belt that keeps running
+// stretches the leg), a foot still in swing is set down where it is, z_ref = z_end + (z_g - z_end) S(tau / T)
+// over the set-down time T (vx_ref = 0), and lands in stance there.
 // m_leg a_ref is the user's own feed-forward for the leg share that is coupled to the plate (m_leg is also
 // part of the plate body's mass), so a platform that follows the reference exactly feels no leg force. No
 // gravity acts on the leg share (the user carries their own leg; in stance its weight is inside the GRF).

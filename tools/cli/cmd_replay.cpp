@@ -147,6 +147,12 @@ void PrintReplay(const replay::ReplayResult& r, const char* command) {
                 m.walk_speed_est_mps, m.travel_x_m, m.travel_true_x_m, m.travel_z_m, m.limit_violations, m.safe_stops,
                 control::FaultName(m.first_fault));
   std::cout << buf;
+  if (m.user_stop.stopped) {
+    std::snprintf(buf, sizeof buf,
+                  "  user stops at %.2f s: belt at rest %.3f s later, deceleration max %.2f m/s^2, rearmost foot %.3f m\n",
+                  m.user_stop.walk_end_s, m.user_stop.to_rest_s, m.user_stop.decel_max_mps2, m.user_stop.rearmost_x_m);
+    std::cout << buf;
+  }
   if (r.options.bed == "scaled") std::cout << "  walker " << sim::GaitScalingSummary(r.gait_scaling) << "\n";
 }
 
