@@ -8,3 +8,7 @@ forcebot_test(runtime_test SOURCES runtime_test.cpp LIBS forcebot_runtime)
 target_compile_options(runtime_test PRIVATE -Wno-mismatched-new-delete)
 # The crash-safe rig log: streaming, SIGKILL (a forked child), torn lines, the run budget.
 forcebot_test(rig_log_test SOURCES rig_log_test.cpp LIBS forcebot_runtime)
+# The loop's wake-up latency beside cyclictest's (tools/bench wakeup): the real-time loop and controller step.
+add_executable(wakeup_latency wakeup_latency.cpp)
+forcebot_target(wakeup_latency)
+target_link_libraries(wakeup_latency PRIVATE forcebot_runtime)

@@ -28,6 +28,14 @@ double StepTimer::Quantile(double q) const noexcept {
   return max_us_;
 }
 
+void SummariseWakeups(const StepTimer& wakeup, LoopStats& stats) noexcept {
+  stats.wakeups = wakeup.count();
+  stats.wakeup_median_us = wakeup.Quantile(0.5);
+  stats.wakeup_p99_us = wakeup.Quantile(0.99);
+  stats.wakeup_p999_us = wakeup.Quantile(0.999);
+  stats.wakeup_max_us = wakeup.max_us();
+}
+
 std::vector<std::string> SetupRealtime(int priority) {
   std::vector<std::string> warnings;
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)

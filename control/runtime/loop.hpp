@@ -3,7 +3,9 @@
 // advances the deadline by exactly one period (no drift); a cycle that ends past its deadline is an
 // overrun (counted; the next deadline is still the next period boundary after now, so one late cycle
 // does not cascade). As-fast-as-possible mode (replay) runs the same cycles on simulated time.
-// Step times are binned into a preallocated histogram (0.1 us bins) so the loop never allocates.
+// Step times are binned into a preallocated histogram (0.1 us bins) so the loop never allocates; in real-time mode
+// so is the wake-up latency of every cycle (given a second histogram): how late clock_nanosleep returned after the
+// deadline it slept to, now - deadline (the figure cyclictest measures for a bare thread).
 #pragma once
 
 #include <time.h>
@@ -30,13 +32,17 @@ struct LoopStats {
   double step_median_us = 0;        // read + step + write, per cycle
   double step_p99_us = 0;
   double step_max_us = 0;
+  // Real time, with a wake-up histogram: per cycle, how late the loop woke after its deadline (now - deadline).
+  std::uint64_t wakeups = 0;
+  double wakeup_median_us = 0, wakeup_p99_us = 0, wakeup_p999_us = 0, wakeup_max_us = 0;
   double wall_s = 0;                // wall-clock time of the whole loop
   double loop_s = 0;                // loop (simulated) time covered
   double realtime_factor = 0;       // loop_s / wall_s
   bool stopped_early = false;       // the cycle function or the stop flag ended it
 };
 
-// A histogram of step times: 0.1 us bins up to 10 ms, the rest in the last bin.
+// A histogram of step times (and of wake-up latencies): 0.1 us bins up to 10 ms, the rest in the last bin.
+// Quantile(q) is the centre of the bin holding the sample of rank ceil-ish q (n - 1) + 1 (0.05 us resolution).
 class StepTimer {
  public:
   void Add(double us) noexcept;
@@ -51,6 +57,9 @@ class StepTimer {
   double max_us_ = 0;
 };
 
+// The wake-up figures of LoopStats from their histogram: count, median, p99, p99.9, max.
+void SummariseWakeups(const StepTimer& wakeup, LoopStats& stats) noexcept;
+
 inline double MonotonicNow_s() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -59,11 +68,11 @@ inline double MonotonicNow_s() noexcept {
 
 // Runs the loop. `cycle(t_s, readings, commands)` computes the commands from the readings and returns
 // false to end the loop (it is told the loop time t_s = k * period). Between cycles, `stop` (if given)
-// is polled: when it turns true the loop ends after the current cycle. The timer lives in the caller
-// (it is 400 kB: keep it off the real-time thread's stack).
+// is polled: when it turns true the loop ends after the current cycle. The timers live in the caller
+// (400 kB each: keep them off the real-time thread's stack); `wakeup` (optional) gets the wake-up latencies.
 template <class Cycle>
 LoopStats RunLoop(RigBackend& backend, Cycle&& cycle, const LoopOptions& options, StepTimer& timer,
-                  const std::atomic<bool>* stop = nullptr) {
+                  const std::atomic<bool>* stop = nullptr, StepTimer* wakeup = nullptr) {
   LoopStats stats;
   RigReadings readings{};
   RigCommands commands{};
@@ -101,6 +110,12 @@ LoopStats RunLoop(RigBackend& backend, Cycle&& cycle, const LoopOptions& options
       }
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
       }
+      if (wakeup) {
+        // Wake-up latency: now - deadline (>= 0 unless the clock misbehaves; a negative reading counts as 0).
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        const long long woke_ns = (now.tv_sec - deadline.tv_sec) * 1000000000LL + (now.tv_nsec - deadline.tv_nsec);
+        wakeup->Add(1e-3 * static_cast<double>(woke_ns));
+      }
     }
   }
   stats.wall_s = MonotonicNow_s() - wall0;
@@ -109,6 +124,7 @@ LoopStats RunLoop(RigBackend& backend, Cycle&& cycle, const LoopOptions& options
   stats.step_median_us = timer.Quantile(0.5);
   stats.step_p99_us = timer.Quantile(0.99);
   stats.step_max_us = timer.max_us();
+  if (wakeup) SummariseWakeups(*wakeup, stats);
   return stats;
 }
 

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <new>
 #include <thread>
 
@@ -122,6 +123,55 @@ TEST(Loop, RealtimeSleepsToDeadlinesAndCountsOverruns) {
   EXPECT_GE(s.wall_s, 0.058);
   EXPECT_GE(s.overruns, 1u);
   EXPECT_GE(s.step_max_us, 4000.0);
+}
+
+// The wake-up histogram: every real-time cycle records one wake-up, ordered quantiles; none off real time.
+TEST(Loop, RealtimeRecordsAWakeupPerCycle) {
+  StillBackend b;
+  auto timer = std::make_unique<StepTimer>();
+  auto wakeup = std::make_unique<StepTimer>();
+  LoopOptions o;
+  o.period_s = 0.002;
+  o.duration_s = 0.04;
+  o.realtime = true;
+  const LoopStats s =
+      RunLoop(b, [&](double, const RigReadings&, RigCommands&) { return true; }, o, *timer, nullptr, wakeup.get());
+  EXPECT_EQ(s.cycles, 20u);
+  EXPECT_EQ(s.wakeups, 20u);
+  EXPECT_EQ(wakeup->count(), 20u);
+  EXPECT_GE(s.wakeup_median_us, 0.0);
+  EXPECT_LE(s.wakeup_median_us, s.wakeup_p99_us);
+  EXPECT_LE(s.wakeup_p99_us, s.wakeup_p999_us);
+  EXPECT_LE(s.wakeup_p999_us, s.wakeup_max_us + 0.05);
+  auto wakeup2 = std::make_unique<StepTimer>();
+  o.realtime = false;
+  const LoopStats f =
+      RunLoop(b, [&](double, const RigReadings&, RigCommands&) { return true; }, o, *timer, nullptr, wakeup2.get());
+  EXPECT_EQ(f.wakeups, 0u);
+  EXPECT_EQ(f.wakeup_max_us, 0.0);
+}
+
+// p99.9 on synthetic latencies: a tail of 0.2 % at 200 us over 20 us moves p99.9 (rank 99 900 of 100 000) into
+// the tail; a tail of 0.05 % leaves it at 20 us (and p99 and the median there in both), the max at the tail.
+TEST(StepTimer, TheTailQuantileOfSyntheticLatencies) {
+  for (const int tail : {200, 50}) {
+    auto t = std::make_unique<StepTimer>();
+    for (int i = 0; i < 100000 - tail; ++i) t->Add(20.0);
+    for (int i = 0; i < tail; ++i) t->Add(200.0);
+    LoopStats s;
+    SummariseWakeups(*t, s);
+    EXPECT_EQ(s.wakeups, 100000u);
+    EXPECT_NEAR(s.wakeup_median_us, 20.0, 0.06);
+    EXPECT_NEAR(s.wakeup_p99_us, 20.0, 0.06);
+    EXPECT_NEAR(s.wakeup_p999_us, tail > 100 ? 200.0 : 20.0, 0.06) << tail;
+    EXPECT_DOUBLE_EQ(s.wakeup_max_us, 200.0);
+  }
+  // Uniform 0.1 .. 1000 us: quantile q at q x 1000 us to a bin.
+  auto u = std::make_unique<StepTimer>();
+  for (int i = 1; i <= 10000; ++i) u->Add(0.1 * i);
+  EXPECT_NEAR(u->Quantile(0.5), 500.0, 0.1);
+  EXPECT_NEAR(u->Quantile(0.99), 990.0, 0.1);
+  EXPECT_NEAR(u->Quantile(0.999), 999.0, 0.1);
 }
 
 TEST(StepTimer, QuantilesOfKnownSamples) {

@@ -230,6 +230,7 @@ void RunClosedLoop(runtime::RigBackend& backend, sim::SimRig& rig, const control
   }
   r.mode.reserve(cycles);
   auto timer = std::make_unique<runtime::StepTimer>();
+  auto wakeup = std::make_unique<runtime::StepTimer>();  // real time: how late each cycle woke
   double stop_t_s = -1.0;
   r.loop = runtime::RunLoop(
       backend,
@@ -259,7 +260,7 @@ void RunClosedLoop(runtime::RigBackend& backend, sim::SimRig& rig, const control
         }
         return !(stop && (out.mode == control::SupervisorMode::kHeld || t_s - stop_t_s > 5.0));
       },
-      lo, *timer);
+      lo, *timer, nullptr, wakeup.get());
   r.rows = log.rows();
   r.dropped_rows = log.dropped();
 }
@@ -379,6 +380,12 @@ nlohmann::json BedJson(const ReplayResult& r) {
           {"swing_walker_s", g.swing_target_s}};
 }
 
+// The real-time loop's wake-up latency (loop.hpp): how late each cycle woke after its deadline.
+nlohmann::json WakeupJson(const runtime::LoopStats& l) {
+  return {{"cycles", l.wakeups},       {"median", l.wakeup_median_us}, {"p99", l.wakeup_p99_us},
+          {"p99_9", l.wakeup_p999_us}, {"max", l.wakeup_max_us}};
+}
+
 nlohmann::json AdmittanceJson(const profile::Admittance& a) {
   return {{"mass_kg", a.mass_kg}, {"damping_Ns_per_m", a.damping_Ns_per_m}, {"discretisation", a.discretisation}};
 }
@@ -392,6 +399,7 @@ nlohmann::json ReplayJson(const ReplayResult& r) {
   m["realtime_factor"] = r.loop.realtime_factor;
   m["step_time_median_us"] = r.loop.step_median_us;
   m["step_time_p99_us"] = r.loop.step_p99_us;
+  if (r.options.realtime) m["wakeup_latency_us"] = WakeupJson(r.loop);
   m["terrain"] = TerrainJson(r.options.terrain);
   m["user_model"] = nlohmann::json::parse(sim::UserModelJson(r.user_model));
   m["trial"] = TrialJson(r.trial);
@@ -425,7 +433,8 @@ nlohmann::json LogSidecarJson(const ReplayResult& r) {
           {"speed_mode", r.speed_mode},
           {"dropped_rows", r.dropped_rows},
           {"stop_cause", control::StopCauseName(r.stop_cause)},
-          {"fault_cause", r.fault_cause}};
+          {"fault_cause", r.fault_cause},
+          {"wakeup_latency_us", r.options.realtime ? WakeupJson(r.loop) : nlohmann::json(nullptr)}};
 }
 
 std::vector<std::string> WriteReplayOutputs(const ReplayResult& r) {

@@ -203,6 +203,11 @@ std::vector<MetricRow> ReplayMetricRows(const rj::ReplayResult& r) {
            "our aim: a replay 20× faster than real time", rtf >= kRealtimeFactorMin);
   }
   info("control step time, median / p99", V(r.loop.step_median_us) + " / " + V(r.loop.step_p99_us) + " µs", "");
+  if (r.options.realtime)
+    info("wake-up latency, median / p99 / p99.9 / max",
+         V(r.loop.wakeup_median_us) + " / " + V(r.loop.wakeup_p99_us) + " / " + V(r.loop.wakeup_p999_us) + " / " +
+             V(r.loop.wakeup_max_us) + " µs",
+         "how late each cycle woke after its deadline");
   info("cycles", Count(static_cast<double>(r.loop.cycles)), "");
   return rows;
 }

@@ -147,6 +147,11 @@ void PrintReplay(const replay::ReplayResult& r, const char* command) {
                 m.walk_speed_est_mps, m.travel_x_m, m.travel_true_x_m, m.travel_z_m, m.limit_violations, m.safe_stops,
                 control::FaultName(m.first_fault));
   std::cout << buf;
+  if (r.options.realtime) {
+    std::snprintf(buf, sizeof buf, "  wake-up latency median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n",
+                  r.loop.wakeup_median_us, r.loop.wakeup_p99_us, r.loop.wakeup_p999_us, r.loop.wakeup_max_us);
+    std::cout << buf;
+  }
   if (m.user_stop.stopped) {
     std::snprintf(buf, sizeof buf,
                   "  user stops at %.2f s: belt at rest %.3f s later, deceleration max %.2f m/s^2, rearmost foot %.3f m\n",
