@@ -7,3 +7,4 @@ target_link_libraries(forcebot_replay PUBLIC forcebot_runtime forcebot_mocap for
 forcebot_bench(bench_replay SOURCES replay_bench.cpp LIBS forcebot_replay)
 forcebot_test(paper_controller_test SOURCES paper_controller_test.cpp LIBS forcebot_replay)
 forcebot_test(paper_validation_test SOURCES paper_validation_test.cpp LIBS forcebot_replay)
+forcebot_test(replay_metrics_test SOURCES replay_metrics_test.cpp LIBS forcebot_replay)

@@ -58,24 +58,31 @@ void MeasurePhase(const Phases& p, double period_s, ReplayMetrics& m) {
     for (int f = 0; f < 2; ++f) agree += p.phase[f][i] == p.truth[f][i];
   m.phase_agreement = n ? static_cast<double>(agree) / static_cast<double>(2 * n) : 0.0;
   std::vector<double> latency_ms;
-  std::size_t missed = 0;
-  for (int f = 0; f < 2; ++f)
+  std::size_t missed = 0, extra = 0;
+  const auto end_skip = static_cast<std::size_t>(0.3 / period_s);
+  for (int f = 0; f < 2; ++f) {
+    std::vector<std::uint8_t> matched(n, 0);  // the controller's strikes that answered a true one
     for (std::size_t i = 1; i < n; ++i) {
       if (!(p.truth[f][i] == 1 && p.truth[f][i - 1] == 0)) continue;
-      if (i + static_cast<std::size_t>(0.3 / period_s) >= n) continue;
+      if (i + end_skip >= n) continue;
       bool found = false;
       for (std::size_t j = i > 200 ? i - 200 : 1; j < n && j < i + static_cast<std::size_t>(0.5 / period_s); ++j)
-        if (p.phase[f][j] == 1 && p.phase[f][j - 1] == 0) {
+        if (p.phase[f][j] == 1 && p.phase[f][j - 1] == 0 && !matched[j]) {
           latency_ms.push_back((static_cast<double>(j) - static_cast<double>(i)) * period_s * 1e3);
+          matched[j] = 1;
           found = true;
           break;
         }
       missed += !found;
     }
+    // Extra: a controller strike no true one answers (the same end window left out).
+    for (std::size_t j = 1; j + end_skip < n; ++j) extra += p.phase[f][j] == 1 && p.phase[f][j - 1] == 0 && !matched[j];
+  }
   m.heel_strike_latency_ms_median = Quantile(latency_ms, 0.5);
   m.heel_strike_latency_ms_max = Max(latency_ms);
   m.heel_strikes_true = latency_ms.size() + missed;
   m.heel_strikes_missed = missed;
+  m.heel_strikes_extra = extra;
 }
 
 // The first true swing of a foot that follows a true stance of at least 0.15 s and is its second such swing:
@@ -267,6 +274,7 @@ nlohmann::json ReplayMetricsJson(const ReplayMetrics& m) {
   j["heel_strike_latency_ms_max"] = m.heel_strike_latency_ms_max;
   j["heel_strikes_true"] = m.heel_strikes_true;
   j["heel_strikes_missed"] = m.heel_strikes_missed;
+  j["heel_strikes_extra"] = m.heel_strikes_extra;
   j["swing_force_p95_N"] = XZJson(m.swing_force_p95_N);
   j["swing_force_peak_N"] = XZJson(m.swing_force_peak_N);
   j["swing_force_p95_all_N"] = XZJson(m.swing_force_p95_all_N);

@@ -6,7 +6,9 @@
 // itself:
 //   phase_agreement            fraction of cycles where the controller's phase equals the user's true phase
 //                              (the trial's GRF-derived stance flag), both feet
-//   heel_strike_latency_ms     per true heel strike, the time until the controller enters stance (median, max)
+//   heel_strike_latency_ms     per true heel strike, the time until the controller enters stance (median, max);
+//                              heel_strikes_missed: true ones no controller strike answers within 0.5 s;
+//                              heel_strikes_extra: controller strikes that answer no true one
 //   swing_force_{p95,peak}_N   |f_x|, |f_z| measured by the sensor over the cycles the user is truly in swing
 //                              (the user's effort to carry the platform); steady walking: each foot's swings from
 //                              its second on; the *_all figures include the first, which starts from standing
@@ -58,6 +60,7 @@ struct ReplayMetrics {
   double heel_strike_latency_ms_max = 0;
   std::size_t heel_strikes_true = 0;
   std::size_t heel_strikes_missed = 0;
+  std::size_t heel_strikes_extra = 0;  // controller heel strikes no true one answers
 
   XZ swing_force_p95_N, swing_force_peak_N;          // steady walking
   XZ swing_force_p95_all_N, swing_force_peak_all_N;  // every swing

@@ -134,7 +134,7 @@ void PrintReplay(const replay::ReplayResult& r, const char* command) {
   std::snprintf(buf, sizeof buf,
                 "forcebot %s: %s, bed %s, time scale %g, terrain %s, %s speed\n"
                 "  cycles %llu, realtime factor %.1f, overruns %llu\n"
-                "  phase agreement %.4f, heel-strike latency median %.0f ms\n"
+                "  phase agreement %.4f, heel-strike latency median %.0f ms, max %.0f ms, missed %zu, extra %zu\n"
                 "  swing force p95 x %.1f N, z %.1f N; peak x %.1f N, z %.1f N\n"
                 "  swing tracking error p95 %.3f m/s, transitions peak %.3f m/s\n"
                 "  walking speed true %.3f, estimated %.3f m/s; travel x %.3f m (true %.3f), z %.3f m\n"
@@ -142,6 +142,7 @@ void PrintReplay(const replay::ReplayResult& r, const char* command) {
                 command, r.trial_name.c_str(), r.options.bed.c_str(), r.options.time_scale, r.options.terrain.kind.c_str(),
                 r.speed_mode.c_str(), static_cast<unsigned long long>(r.loop.cycles), r.loop.realtime_factor,
                 static_cast<unsigned long long>(r.loop.overruns), m.phase_agreement, m.heel_strike_latency_ms_median,
+                m.heel_strike_latency_ms_max, m.heel_strikes_missed, m.heel_strikes_extra,
                 m.swing_force_p95_N.x, m.swing_force_p95_N.z, m.swing_force_peak_N.x, m.swing_force_peak_N.z,
                 m.swing_tracking_error_p95_mps, m.transition_tracking_error_peak_mps, m.walk_speed_true_mps,
                 m.walk_speed_est_mps, m.travel_x_m, m.travel_true_x_m, m.travel_z_m, m.limit_violations, m.safe_stops,
