@@ -6,14 +6,19 @@
 // itself:
 //   phase_agreement            fraction of cycles where the controller's phase equals the user's true phase
 //                              (the trial's GRF-derived stance flag), both feet
-//   heel_strike_latency_ms     per true heel strike, the time until the controller enters stance (median, max)
+//   heel_strike_latency_ms     per true heel strike, the time until the controller enters stance (median, max);
+//                              heel_strikes_missed: true ones no controller strike answers within 0.5 s;
+//                              heel_strikes_extra: controller strikes that answer no true one
 //   swing_force_{p95,peak}_N   |f_x|, |f_z| measured by the sensor over the cycles the user is truly in swing
 //                              (the user's effort to carry the platform); steady walking: each foot's swings from
 //                              its second on; the *_all figures include the first, which starts from standing
 //   swing_tracking_error_p95   |v_cmd - v| (2-D, m/s) in swing, outside +-transition_window_s of every phase
 //                              change of that foot
 //   transition_tracking_error_peak   the same, inside those windows (peak)
-//   walk_speed_est_mps         mean of the estimate over the steady part (second half of the run)
+//   walk_speed_est_mps         mean of the estimate over the steady part (second half of the walk)
+//   user_stop                  when the virtual user stops walking inside the run (the trial's end): the time from
+//                              it until the belt (walk_speed_mps) is at rest for good, the belt's largest
+//                              deceleration after it, and the rearmost platform x from then on
 //   travel                     the controller's d_x, d_z against the truth (walking speed x time)
 //   limit_violations           cycles with an axis beyond its hard travel
 //   safe_stops                 times the supervisor left "active" for "stopping"
@@ -55,6 +60,7 @@ struct ReplayMetrics {
   double heel_strike_latency_ms_max = 0;
   std::size_t heel_strikes_true = 0;
   std::size_t heel_strikes_missed = 0;
+  std::size_t heel_strikes_extra = 0;  // controller heel strikes no true one answers
 
   XZ swing_force_p95_N, swing_force_peak_N;          // steady walking
   XZ swing_force_p95_all_N, swing_force_peak_all_N;  // every swing
@@ -68,6 +74,12 @@ struct ReplayMetrics {
   double walk_speed_steady_from_s = 0, walk_speed_steady_to_s = 0;  // the window of walk_speed_est_mps
   double travel_x_m = 0, travel_z_m = 0;
   double travel_true_x_m = 0, travel_true_z_m = 0;
+
+  // The user who stops (stopped = false: the walk lasts the whole run). to_rest_s < 0: the belt never rested.
+  struct UserStop {
+    bool stopped = false;
+    double walk_end_s = 0, to_rest_s = -1, decel_max_mps2 = 0, rearmost_x_m = 0;
+  } user_stop;
 
   std::size_t limit_violations = 0;
   std::size_t safe_stops = 0;
@@ -92,6 +104,7 @@ struct ReplayTrace {
 struct ReplayTruth {
   double walking_speed_mps = 0;
   double travel_x_m = 0, travel_z_m = 0;
+  double walk_end_s = 1e300;  // the user walks until then (the trial's end) and stands after
 };
 
 // Measures every figure. transition_window_s: the half-width around phase changes excluded from the swing

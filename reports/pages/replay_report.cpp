@@ -225,6 +225,11 @@ void AddSafetyAndLoopRows(MetricRows& t, const rj::ReplayResult& r) {
                 "our aim: a replay 20× faster than real time", rtf >= kRealtimeFactorMin);
   }
   t.AddInfo("control step time, median / p99", V(r.loop.step_median_us) + " / " + V(r.loop.step_p99_us) + " µs", "");
+  if (r.options.realtime)
+    t.AddInfo("wake-up latency, median / p99 / p99.9 / max",
+              V(r.loop.wakeup_median_us) + " / " + V(r.loop.wakeup_p99_us) + " / " + V(r.loop.wakeup_p999_us) + " / " +
+                  V(r.loop.wakeup_max_us) + " µs",
+              "how late each cycle woke after its deadline");
   t.AddInfo("cycles", Count(static_cast<double>(r.loop.cycles)), "");
 }
 
