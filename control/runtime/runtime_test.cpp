@@ -2,35 +2,19 @@
 // round trip and its bad-input errors; the readings/commands glue; no allocation in a cycle.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <new>
 #include <thread>
 
+#include "control/common/alloc_counter.hpp"
 #include "control/common/input_error.hpp"
 #include "control/runtime/loop.hpp"
 #include "control/runtime/rig_controller.hpp"
 #include "control/runtime/rig_log.hpp"
 
-// Counts every allocation in this test binary (the no-allocation test reads it).
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace forcebot::runtime {
 namespace {
@@ -124,6 +108,55 @@ TEST(Loop, RealtimeSleepsToDeadlinesAndCountsOverruns) {
   EXPECT_GE(s.step_max_us, 4000.0);
 }
 
+// The wake-up histogram: every real-time cycle records one wake-up, ordered quantiles; none off real time.
+TEST(Loop, RealtimeRecordsAWakeupPerCycle) {
+  StillBackend b;
+  auto timer = std::make_unique<StepTimer>();
+  auto wakeup = std::make_unique<StepTimer>();
+  LoopOptions o;
+  o.period_s = 0.002;
+  o.duration_s = 0.04;
+  o.realtime = true;
+  const LoopStats s =
+      RunLoop(b, [&](double, const RigReadings&, RigCommands&) { return true; }, o, *timer, nullptr, wakeup.get());
+  EXPECT_EQ(s.cycles, 20u);
+  EXPECT_EQ(s.wakeups, 20u);
+  EXPECT_EQ(wakeup->count(), 20u);
+  EXPECT_GE(s.wakeup_median_us, 0.0);
+  EXPECT_LE(s.wakeup_median_us, s.wakeup_p99_us);
+  EXPECT_LE(s.wakeup_p99_us, s.wakeup_p999_us);
+  EXPECT_LE(s.wakeup_p999_us, s.wakeup_max_us + 0.05);
+  auto wakeup2 = std::make_unique<StepTimer>();
+  o.realtime = false;
+  const LoopStats f =
+      RunLoop(b, [&](double, const RigReadings&, RigCommands&) { return true; }, o, *timer, nullptr, wakeup2.get());
+  EXPECT_EQ(f.wakeups, 0u);
+  EXPECT_EQ(f.wakeup_max_us, 0.0);
+}
+
+// p99.9 on synthetic latencies: a tail of 0.2 % at 200 us over 20 us moves p99.9 (rank 99 900 of 100 000) into
+// the tail; a tail of 0.05 % leaves it at 20 us (and p99 and the median there in both), the max at the tail.
+TEST(StepTimer, TheTailQuantileOfSyntheticLatencies) {
+  for (const int tail : {200, 50}) {
+    auto t = std::make_unique<StepTimer>();
+    for (int i = 0; i < 100000 - tail; ++i) t->Add(20.0);
+    for (int i = 0; i < tail; ++i) t->Add(200.0);
+    LoopStats s;
+    SummariseWakeups(*t, s);
+    EXPECT_EQ(s.wakeups, 100000u);
+    EXPECT_NEAR(s.wakeup_median_us, 20.0, 0.06);
+    EXPECT_NEAR(s.wakeup_p99_us, 20.0, 0.06);
+    EXPECT_NEAR(s.wakeup_p999_us, tail > 100 ? 200.0 : 20.0, 0.06) << tail;
+    EXPECT_DOUBLE_EQ(s.wakeup_max_us, 200.0);
+  }
+  // Uniform 0.1 .. 1000 us: quantile q at q x 1000 us to a bin.
+  auto u = std::make_unique<StepTimer>();
+  for (int i = 1; i <= 10000; ++i) u->Add(0.1 * i);
+  EXPECT_NEAR(u->Quantile(0.5), 500.0, 0.1);
+  EXPECT_NEAR(u->Quantile(0.99), 990.0, 0.1);
+  EXPECT_NEAR(u->Quantile(0.999), 999.0, 0.1);
+}
+
 TEST(StepTimer, QuantilesOfKnownSamples) {
   StepTimer t;
   for (int i = 1; i <= 100; ++i) t.Add(i);  // 1..100 us
@@ -200,9 +233,9 @@ TEST(RigLog, BadInputNamesWhatAndWhere) {
 
 TEST(RigLog, AppendDropsPastCapacityWithoutAllocating) {
   RigLog log(10);
-  const long before = g_allocations.load();
+  const forcebot::test::AllocationScope counted;
   for (int i = 0; i < 15; ++i) log.Append(RigLogRow{});
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(counted.Count(), 0);
   EXPECT_EQ(log.rows().size(), 10u);
   EXPECT_EQ(log.dropped(), 5u);
 }
@@ -269,12 +302,12 @@ TEST(RigController, ACycleAllocatesNothingAndActivates) {
   RigReadings r{};
   RigCommands c{};
   rc.RequestActivate();
-  const long before = g_allocations.load();
+  const forcebot::test::AllocationScope counted;
   for (int k = 0; k < 5000; ++k) {
     b.Read(k * 0.001, r);
     rc.Cycle(k * 0.001, r, c);
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(counted.Count(), 0);
   EXPECT_EQ(rc.output().mode, control::SupervisorMode::kActive) << control::FaultName(rc.output().fault);
   const RigLogRow row = MakeLogRow(r, rc.output());
   EXPECT_DOUBLE_EQ(row.r.fz_N, -450.0);

@@ -58,24 +58,31 @@ void MeasurePhase(const Phases& p, double period_s, ReplayMetrics& m) {
     for (int f = 0; f < 2; ++f) agree += p.phase[f][i] == p.truth[f][i];
   m.phase_agreement = n ? static_cast<double>(agree) / static_cast<double>(2 * n) : 0.0;
   std::vector<double> latency_ms;
-  std::size_t missed = 0;
-  for (int f = 0; f < 2; ++f)
+  std::size_t missed = 0, extra = 0;
+  const auto end_skip = static_cast<std::size_t>(0.3 / period_s);
+  for (int f = 0; f < 2; ++f) {
+    std::vector<std::uint8_t> matched(n, 0);  // the controller's strikes that answered a true one
     for (std::size_t i = 1; i < n; ++i) {
       if (!(p.truth[f][i] == 1 && p.truth[f][i - 1] == 0)) continue;
-      if (i + static_cast<std::size_t>(0.3 / period_s) >= n) continue;
+      if (i + end_skip >= n) continue;
       bool found = false;
       for (std::size_t j = i > 200 ? i - 200 : 1; j < n && j < i + static_cast<std::size_t>(0.5 / period_s); ++j)
-        if (p.phase[f][j] == 1 && p.phase[f][j - 1] == 0) {
+        if (p.phase[f][j] == 1 && p.phase[f][j - 1] == 0 && !matched[j]) {
           latency_ms.push_back((static_cast<double>(j) - static_cast<double>(i)) * period_s * 1e3);
+          matched[j] = 1;
           found = true;
           break;
         }
       missed += !found;
     }
+    // Extra: a controller strike no true one answers (the same end window left out).
+    for (std::size_t j = 1; j + end_skip < n; ++j) extra += p.phase[f][j] == 1 && p.phase[f][j - 1] == 0 && !matched[j];
+  }
   m.heel_strike_latency_ms_median = Quantile(latency_ms, 0.5);
   m.heel_strike_latency_ms_max = Max(latency_ms);
   m.heel_strikes_true = latency_ms.size() + missed;
   m.heel_strikes_missed = missed;
+  m.heel_strikes_extra = extra;
 }
 
 // The first true swing of a foot that follows a true stance of at least 0.15 s and is its second such swing:
@@ -141,20 +148,42 @@ void MeasureSwing(const ReplayTrace& t, const Phases& p, double transition_windo
   m.transition_window_s = transition_window_s;
 }
 
-// The controller's walking speed over the second half of the run, and its travel at the end, beside the truth.
+// A user who stops inside the run: from the walk's end, when the belt is at rest for good, its largest deceleration
+// and the rearmost platform.
+void MeasureUserStop(const ReplayTrace& t, const ReplayTruth& truth, ReplayMetrics& m) {
+  const auto& rows = *t.rows;
+  if (rows.empty() || !(truth.walk_end_s < rows.back().t_s)) return;
+  ReplayMetrics::UserStop& u = m.user_stop;
+  u.stopped = true;
+  u.walk_end_s = truth.walk_end_s;
+  u.rearmost_x_m = 1e300;
+  double rest_t_s = -1;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].t_s < truth.walk_end_s) continue;
+    u.decel_max_mps2 = std::max(u.decel_max_mps2, (rows[i - 1].walk_speed_mps - rows[i].walk_speed_mps) / t.period_s);
+    u.rearmost_x_m = std::min({u.rearmost_x_m, rows[i].r.x_m, rows[i].l.x_m});
+    if (rows[i].walk_speed_mps != 0.0) rest_t_s = -1;
+    else if (rest_t_s < 0) rest_t_s = rows[i].t_s;
+  }
+  u.to_rest_s = rest_t_s < 0 ? -1.0 : rest_t_s - truth.walk_end_s;
+}
+
+// The controller's walking speed over the second half of the walk, and its travel at the end, beside the truth.
 void MeasureSpeedAndTravel(const ReplayTrace& t, const ReplayTruth& truth, ReplayMetrics& m) {
   const auto& rows = *t.rows;
   const std::size_t n = rows.size();
+  std::size_t n_walk = 0;  // rows while the user walks
+  while (n_walk < n && rows[n_walk].t_s < truth.walk_end_s) ++n_walk;
   double est = 0;
   std::size_t est_n = 0;
-  for (std::size_t i = n / 2; i < n; ++i) {
+  for (std::size_t i = n_walk / 2; i < n_walk; ++i) {
     est += rows[i].walk_speed_mps;
     ++est_n;
   }
   m.walk_speed_true_mps = truth.walking_speed_mps;
   m.walk_speed_est_mps = est_n ? est / static_cast<double>(est_n) : 0.0;
-  m.walk_speed_steady_from_s = rows.empty() ? 0.0 : rows[n / 2].t_s;
-  m.walk_speed_steady_to_s = rows.empty() ? 0.0 : rows.back().t_s;
+  m.walk_speed_steady_from_s = n_walk ? rows[n_walk / 2].t_s : 0.0;
+  m.walk_speed_steady_to_s = n_walk ? rows[n_walk - 1].t_s : 0.0;
   m.travel_x_m = n ? rows.back().travel_x_m : 0.0;
   m.travel_z_m = n ? rows.back().travel_z_m : 0.0;
   m.travel_true_x_m = truth.travel_x_m;
@@ -232,6 +261,7 @@ ReplayMetrics MeasureReplay(const ReplayTrace& t, const ReplayTruth& truth, doub
   MeasurePhase(p, t.period_s, m);
   MeasureSwing(t, p, transition_window_s, m);
   MeasureSpeedAndTravel(t, truth, m);
+  MeasureUserStop(t, truth, m);
   MeasureLimitsAndStops(t, m);
   MeasureSteps(t, p, m);
   return m;
@@ -244,6 +274,7 @@ nlohmann::json ReplayMetricsJson(const ReplayMetrics& m) {
   j["heel_strike_latency_ms_max"] = m.heel_strike_latency_ms_max;
   j["heel_strikes_true"] = m.heel_strikes_true;
   j["heel_strikes_missed"] = m.heel_strikes_missed;
+  j["heel_strikes_extra"] = m.heel_strikes_extra;
   j["swing_force_p95_N"] = XZJson(m.swing_force_p95_N);
   j["swing_force_peak_N"] = XZJson(m.swing_force_peak_N);
   j["swing_force_p95_all_N"] = XZJson(m.swing_force_p95_all_N);
@@ -261,6 +292,11 @@ nlohmann::json ReplayMetricsJson(const ReplayMetrics& m) {
   j["travel_z_m"] = m.travel_z_m;
   j["travel_true_x_m"] = m.travel_true_x_m;
   j["travel_true_z_m"] = m.travel_true_z_m;
+  if (m.user_stop.stopped)
+    j["user_stop"] = {{"walk_end_s", m.user_stop.walk_end_s},
+                      {"to_rest_s", m.user_stop.to_rest_s},
+                      {"belt_decel_max_mps2", m.user_stop.decel_max_mps2},
+                      {"rearmost_x_m", m.user_stop.rearmost_x_m}};
   j["limit_violations"] = m.limit_violations;
   j["safe_stops"] = m.safe_stops;
   j["fault"] = static_cast<int>(m.first_fault);

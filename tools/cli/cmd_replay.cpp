@@ -134,7 +134,7 @@ void PrintReplay(const replay::ReplayResult& r, const char* command) {
   std::snprintf(buf, sizeof buf,
                 "forcebot %s: %s, bed %s, time scale %g, terrain %s, %s speed\n"
                 "  cycles %llu, realtime factor %.1f, overruns %llu\n"
-                "  phase agreement %.4f, heel-strike latency median %.0f ms\n"
+                "  phase agreement %.4f, heel-strike latency median %.0f ms, max %.0f ms, missed %zu, extra %zu\n"
                 "  swing force p95 x %.1f N, z %.1f N; peak x %.1f N, z %.1f N\n"
                 "  swing tracking error p95 %.3f m/s, transitions peak %.3f m/s\n"
                 "  walking speed true %.3f, estimated %.3f m/s; travel x %.3f m (true %.3f), z %.3f m\n"
@@ -142,11 +142,23 @@ void PrintReplay(const replay::ReplayResult& r, const char* command) {
                 command, r.trial_name.c_str(), r.options.bed.c_str(), r.options.time_scale, r.options.terrain.kind.c_str(),
                 r.speed_mode.c_str(), static_cast<unsigned long long>(r.loop.cycles), r.loop.realtime_factor,
                 static_cast<unsigned long long>(r.loop.overruns), m.phase_agreement, m.heel_strike_latency_ms_median,
+                m.heel_strike_latency_ms_max, m.heel_strikes_missed, m.heel_strikes_extra,
                 m.swing_force_p95_N.x, m.swing_force_p95_N.z, m.swing_force_peak_N.x, m.swing_force_peak_N.z,
                 m.swing_tracking_error_p95_mps, m.transition_tracking_error_peak_mps, m.walk_speed_true_mps,
                 m.walk_speed_est_mps, m.travel_x_m, m.travel_true_x_m, m.travel_z_m, m.limit_violations, m.safe_stops,
                 control::FaultName(m.first_fault));
   std::cout << buf;
+  if (r.options.realtime) {
+    std::snprintf(buf, sizeof buf, "  wake-up latency median %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n",
+                  r.loop.wakeup_median_us, r.loop.wakeup_p99_us, r.loop.wakeup_p999_us, r.loop.wakeup_max_us);
+    std::cout << buf;
+  }
+  if (m.user_stop.stopped) {
+    std::snprintf(buf, sizeof buf,
+                  "  user stops at %.2f s: belt at rest %.3f s later, deceleration max %.2f m/s^2, rearmost foot %.3f m\n",
+                  m.user_stop.walk_end_s, m.user_stop.to_rest_s, m.user_stop.decel_max_mps2, m.user_stop.rearmost_x_m);
+    std::cout << buf;
+  }
   if (r.options.bed == "scaled") std::cout << "  walker " << sim::GaitScalingSummary(r.gait_scaling) << "\n";
 }
 
