@@ -179,8 +179,8 @@ TEST(Controller, AUserWhoStopsIsBroughtToRestWithinTheStopDecelerationAndHeld) {
   EXPECT_NEAR(rest_t, t_stop + 0.4 / a, 3 * r.p.period_s);
   // Held: no belt, the platforms at rest, both where the belt left them: 0.3 - v T_min - v^2 / (2 a).
   EXPECT_EQ(r.out.walk_speed_mps, 0.0);
-  EXPECT_EQ(r.out.foot[kRight].vx_cmd_mps, 0.0);
-  EXPECT_NEAR(r.Foot(kRight).x_m, 0.3 - 0.4 * t_stop - 0.4 * 0.4 / (2 * a), 0.01);
+  EXPECT_EQ(r.out.foot[Foot::kRight].vx_cmd_mps, 0.0);
+  EXPECT_NEAR(r.Measured(Foot::kRight).x_m, 0.3 - 0.4 * t_stop - 0.4 * 0.4 / (2 * a), 0.01);
   EXPECT_EQ(r.out.fault, FaultCode::kNone);
   EXPECT_EQ(r.out.mode, SupervisorMode::kActive);
 }

@@ -106,10 +106,10 @@ SpeedEstimatorOutput Step(const SpeedEstimatorParams& p, SpeedEstimatorState& s,
   }
   // The user who stops: the belt brakes to rest (dynamic: the estimate with it, so it restarts from rest).
   UserStopInput stop_in;
-  stop_in.double_stance = in.stance[kRight] && in.stance[kLeft];
+  stop_in.double_stance = in.stance[Foot::kRight] && in.stance[Foot::kLeft];
   stop_in.toe_off = in.toe_off;
-  for (int i = 0; i < kNumFeet; ++i)
-    if (in.stance[i]) stop_in.grf_x_N -= in.force_x_N[i] - s.bias_x_N[i];
+  for (Foot f : kFeet)
+    if (in.stance[f]) stop_in.grf_x_N -= in.force_x_N[f] - s.bias_x_N[f];
   stop_in.user_mass_kg = p.user_mass_kg;
   stop_in.speed_mps = s.v_est_mps;
   const UserStopOutput stop = Step(p.stop, s.stop, stop_in, dt_s);
