@@ -372,11 +372,7 @@ void VrServer::Impl::Accept() {
 
 void VrServer::Impl::Tick() {
   const auto period = std::chrono::microseconds(static_cast<long>(1e6 / opt.rate_hz));
-  next_tick += period;
-  const auto now = std::chrono::steady_clock::now();
-  // Late ticks fire at once, so that the rate holds on a busy machine; more than ten periods late, the schedule
-  // restarts from now instead of bursting.
-  if (next_tick + 10 * period < now) next_tick = now;
+  next_tick = NextStateTick(next_tick, std::chrono::steady_clock::now(), period);
   SendAt(next_tick);
 }
 

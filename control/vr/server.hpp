@@ -16,6 +16,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -74,6 +75,15 @@ class VrServer {
   std::thread thread_;
   unsigned short port_ = 0;
 };
+
+// The state schedule: the tick after `previous` is one period later. A late tick fires at once (next <= now), so the
+// rate holds on a busy machine; more than ten periods late, the schedule restarts from now instead of bursting.
+inline std::chrono::steady_clock::time_point NextStateTick(std::chrono::steady_clock::time_point previous,
+                                                           std::chrono::steady_clock::time_point now,
+                                                           std::chrono::steady_clock::duration period) noexcept {
+  const auto next = previous + period;
+  return next + 10 * period < now ? now : next;
+}
 
 // "HOST:PORT" -> host, port. Throws forcebot::InputError naming the flag.
 void ParseListen(const std::string& spec, std::string& host, unsigned short& port);

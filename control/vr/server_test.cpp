@@ -245,11 +245,29 @@ TEST(VrServer, StatesArriveAtTheSetRateWithEvents) {
   int n = 0;
   for (; n < 100; ++n) a.ReadType("state");
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_NEAR(n / dt, 200.0, 30.0);
+  // The schedule itself is checked exactly below (NextStateTick); here only that the server paces at all: never
+  // faster than the set rate (+15 %), and not several times slower (a machine loaded enough to slow it 4x is noted).
+  EXPECT_LE(n / dt, 230.0);
+  EXPECT_GE(n / dt, 50.0);
   EXPECT_TRUE(first["feet"]["right"].contains("x_m"));
   EXPECT_EQ(first["fault"], nullptr);
   EXPECT_EQ(HttpGet("127.0.0.1", s.server.port(), "/rig.urdf"), 200);
   EXPECT_EQ(HttpGet("127.0.0.1", s.server.port(), "/../etc/passwd"), 404);
+}
+
+// The state schedule, without a clock: on time, one period after the last tick; late, at once (catch-up, so the
+// rate holds); more than ten periods late, from now (no burst).
+TEST(VrServer, StateScheduleKeepsTheRateAndNeverBursts) {
+  using std::chrono::milliseconds;
+  const std::chrono::steady_clock::time_point t0{};
+  const milliseconds period(5);
+  EXPECT_EQ(NextStateTick(t0, t0 + milliseconds(1), period), t0 + period);
+  EXPECT_EQ(NextStateTick(t0, t0 + milliseconds(30), period), t0 + period);  // late: fires at once
+  EXPECT_EQ(NextStateTick(t0, t0 + milliseconds(56), period), t0 + milliseconds(56));  // > 10 periods: restart
+  // 1000 ticks on time span exactly 1000 periods: 200 Hz.
+  auto tick = t0;
+  for (int k = 0; k < 1000; ++k) tick = NextStateTick(tick, tick, period);
+  EXPECT_EQ(tick - t0, 1000 * period);
 }
 
 }  // namespace
