@@ -187,13 +187,7 @@ UserMotion ScaleGait(const UserMotion& m, const GaitScaling& g) {
     std::vector<double> grf_z(n_in);
     for (std::size_t i = 0; i < n_in; ++i) grf_z[i] = ScaledGrfZ(m, f, i, g.body_weight_N, g.force_z_dynamic_scale);
     FootMotion& o = out.foot[f];
-    PointKinematics k = ReshapePoint({in.x_m, in.z_m, in.vx_mps, in.vz_mps, in.ax_mps2, in.az_mps2}, g, x_c);
-    o.x_m = std::move(k.x_m);
-    o.z_m = std::move(k.z_m);
-    o.vx_mps = std::move(k.vx_mps);
-    o.vz_mps = std::move(k.vz_mps);
-    o.ax_mps2 = std::move(k.ax_mps2);
-    o.az_mps2 = std::move(k.az_mps2);
+    MoveKinematicsInto(ReshapePoint(KinematicsOf(in), g, x_c), o);
     for (auto* v : {&o.t_s, &o.grf_x_N, &o.grf_z_N}) v->resize(n);
     o.grf_valid.resize(n);
     o.stance.resize(n);

@@ -36,6 +36,7 @@
 
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "design/sim/user_motion.hpp"
@@ -82,6 +83,27 @@ GaitScaling PlanGaitScaling(const UserMotion& motion, double target_speed_mps, d
 struct PointKinematics {
   std::vector<double> x_m, z_m, vx_mps, vz_mps, ax_mps2, az_mps2;
 };
+// The six kinematic channels of a point-like struct (FootMotion, mocap::PointTrack: the same field names), copied
+// out and moved back in.
+template <class Point>
+PointKinematics KinematicsOf(const Point& p) {
+  return {p.x_m, p.z_m, p.vx_mps, p.vz_mps, p.ax_mps2, p.az_mps2};
+}
+template <class Point>
+PointKinematics TakeKinematics(Point& p) {  // moved out: p's channels are left empty
+  return {std::move(p.x_m), std::move(p.z_m), std::move(p.vx_mps), std::move(p.vz_mps), std::move(p.ax_mps2),
+          std::move(p.az_mps2)};
+}
+template <class Point>
+void MoveKinematicsInto(PointKinematics&& k, Point& p) {
+  p.x_m = std::move(k.x_m);
+  p.z_m = std::move(k.z_m);
+  p.vx_mps = std::move(k.vx_mps);
+  p.vz_mps = std::move(k.vz_mps);
+  p.ax_mps2 = std::move(k.ax_mps2);
+  p.az_mps2 = std::move(k.az_mps2);
+}
+
 // Samples after reshaping n_in input samples (the trial's spacing kept: a faster walker has fewer).
 std::size_t ScaledSampleCount(std::size_t n_in, const GaitScaling& plan);
 // x_c: the trial's mean foot x (both feet), about which lengths are scaled.

@@ -331,10 +331,10 @@ nlohmann::json IngestJson(const mocap::Trial& t) {
 nlohmann::json SpeedScalingJson(const SpeedScaling& s) {
   if (!s.applied) return {{"applied", false}};
   return {{"applied", true},
-          {"source_speed_mps", s.source_speed_mps}, {"target_speed_mps", s.target_speed_mps},
-          {"source_stride_m", s.source_stride_m},   {"target_stride_m", s.target_stride_m},
-          {"source_cycle_s", s.source_cycle_s},     {"target_cycle_s", s.target_cycle_s},
-          {"time_rate", s.time_rate},               {"length_scale", s.length_scale},
+          {"source_speed_mps", s.plan.source.speed_mps}, {"target_speed_mps", s.plan.target.speed_mps},
+          {"source_stride_m", s.plan.source.stride_m},   {"target_stride_m", s.plan.target.stride_m},
+          {"source_cycle_s", s.plan.source.cycle_s},     {"target_cycle_s", s.plan.target.cycle_s},
+          {"time_rate", s.plan.time_rate},               {"length_scale", s.plan.length_scale},
           {"law", "design/sim/gait_scaling.hpp (walk ratio, Sekiya & Nagasaki 1998; Hof 1996)"}};
 }
 

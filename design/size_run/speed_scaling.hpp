@@ -9,15 +9,13 @@
 #include <string>
 
 #include "design/mocap/trial.hpp"
+#include "design/sim/gait_scaling.hpp"
 
 namespace forcebot::sizing {
 
 struct SpeedScaling {
   bool applied = false;
-  double source_speed_mps = 0, target_speed_mps = 0;
-  double source_stride_m = 0, target_stride_m = 0;
-  double source_cycle_s = 0, target_cycle_s = 0;
-  double time_rate = 1, length_scale = 1;  // a = T / T', b = L' / L
+  sim::GaitScaling plan;                   // the trial's gait and the walker's (source, target), a, b
   std::string summary;                     // in words, for notes and reports
 };
 

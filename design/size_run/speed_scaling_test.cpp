@@ -70,17 +70,17 @@ TEST(SpeedScaling, SlowerWalkerIsPhysicallyConsistent) {
   const mocap::Trial slow = ScaleTrialToSpeed(trial, 0.6, s);
   ASSERT_TRUE(s.applied);
   EXPECT_DOUBLE_EQ(slow.walking_speed_mps, 0.6);
-  EXPECT_NEAR(s.source_speed_mps, trial.walking_speed_mps, 1e-12);
+  EXPECT_NEAR(s.plan.source.speed_mps, trial.walking_speed_mps, 1e-12);
   const CycleFigures after = Figures(slow);
   // The stance foot rides the belt: its median backward speed is the new walking speed (the trial's own stance
   // foot gives its speed to the same 5 %).
   EXPECT_NEAR(before.stance_speed_mps, trial.walking_speed_mps, 0.05 * trial.walking_speed_mps);
   EXPECT_NEAR(after.stance_speed_mps, 0.6, 0.05 * 0.6);
   // The cycle is the walk ratio's at 0.6 m/s (to a sample), longer than the trial's.
-  EXPECT_NEAR(after.cycle_s, s.target_cycle_s, 0.02);
+  EXPECT_NEAR(after.cycle_s, s.plan.target.cycle_s, 0.02);
   EXPECT_GT(after.cycle_s, before.cycle_s);
   // Stride: speed x cycle.
-  EXPECT_NEAR(s.target_stride_m, 0.6 * s.target_cycle_s, 1e-9);
+  EXPECT_NEAR(s.plan.target.stride_m, 0.6 * s.plan.target.cycle_s, 1e-9);
   // The body weight is carried over whole cycles at any speed (within 2 %).
   EXPECT_NEAR(after.mean_grf_z_N, before.mean_grf_z_N, 0.02 * before.mean_grf_z_N);
   // Each step's braking impulse scales with the speed (Hof 1996: a b = v'/v), within 5 %.

@@ -62,8 +62,7 @@ int RunPopulationSize(const SizeFlags& f, sizing::SizeOptions o) {
     if (f.walking_speed_mps > 0) overrides.speeds_mps = {f.walking_speed_mps};
     const sizing::PopulationPlan plan =
         segments_of_one ? sizing::PlanSegments(o) : sizing::PlanPopulation(f.manifest, o, overrides);
-    if (segments_of_one && f.percentile >= 0) p = f.percentile;
-    if (!segments_of_one) p = plan.percentile;
+    if (!segments_of_one) p = plan.percentile;  // the manifest's, unless --percentile
     std::cout << "forcebot size: " << plan.cases.size() << " cases ("
               << (segments_of_one ? "the straight steady segments of " + o.trial.markers_path : f.manifest)
               << (plan.all_segments && !segments_of_one ? ", every straight steady segment" : "")
